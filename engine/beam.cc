@@ -1,6 +1,13 @@
 #include "engine/beam.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include "engine/beam_kernel.h"
+#include "engine/lanes.h"
+
+// Batches of D4 live only inside always_inline code (lanes.h).
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace openkrash {
 namespace {
@@ -168,6 +175,212 @@ bool CheckRupture(const Model& m, int b, const BeamVec& q, const BeamVec& g, dou
   return false;
 }
 
+namespace bk = beam_kernel;
+
+// --- gathers: one beam's inputs into lane l of the kernel's structs ---
+template <class T>
+OPENKRASH_LANE_INLINE void Put(bk::V3<T>& d, int l, const Vec3& v) {
+  lanes::At(d.x, l) = v.x(), lanes::At(d.y, l) = v.y(), lanes::At(d.z, l) = v.z();
+}
+template <class T>
+OPENKRASH_LANE_INLINE void Put(bk::Q4<T>& d, int l, const Quat& q) {
+  lanes::At(d.w, l) = q.w(), lanes::At(d.x, l) = q.x(), lanes::At(d.y, l) = q.y(),
+                lanes::At(d.z, l) = q.z();
+}
+template <class T>
+OPENKRASH_LANE_INLINE void Put(bk::M3<T>& d, int l, const Mat3& R) {
+  const double* c = R.data();  // column-major
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) lanes::At(d.m[3 * r + k], l) = c[3 * k + r];
+}
+template <class T>
+OPENKRASH_LANE_INLINE Vec3 Get(const bk::V3<T>& v, int l) {
+  return Vec3(lanes::At(v.x, l), lanes::At(v.y, l), lanes::At(v.z, l));
+}
+
+template <class T>
+OPENKRASH_LANE_INLINE void GatherPose(const Model& m, const BodyStates& y, const Workspace& ws,
+                                      int l, int b, bk::PoseInput<T>& in) {
+  const int ma = m.beam_mass_i[b], mb = m.beam_mass_j[b];
+  Put(in.R_a, l, ws.R_WB[ma]);
+  Put(in.R_b, l, ws.R_WB[mb]);
+  Put(in.p_a, l, y.p_W[ma]);
+  Put(in.p_b, l, y.p_W[mb]);
+  Put(in.v_a, l, y.v_W[ma]);
+  Put(in.v_b, l, y.v_W[mb]);
+  Put(in.w_a, l, ws.w_W[ma]);
+  Put(in.w_b, l, ws.w_W[mb]);
+  Put(in.q_a, l, y.q_WB[ma]);
+  Put(in.q_b, l, y.q_WB[mb]);
+  Put(in.r_iB, l, m.beam_r_i[b]);
+  Put(in.r_jB, l, m.beam_r_j[b]);
+  Put(in.q_iE0, l, m.beam_q_iE0[b]);
+  Put(in.q_jE0, l, m.beam_q_jE0[b]);
+  lanes::At(in.L0, l) = m.beam_L0[b];
+}
+
+// Node loads into the mass totals.
+inline void AddNodeLoads(const Model& m, int b, const Vec3& F_j, const Vec3& M_a, const Vec3& M_b,
+                         Workspace& ws) {
+  const int ma = m.beam_mass_i[b], mb = m.beam_mass_j[b];
+  ws.force_W[mb] += F_j;
+  ws.force_W[ma] -= F_j;
+  ws.torque_W[mb] += M_b;
+  ws.torque_W[ma] += M_a;
+}
+
+// Up to four linear beams through the kernel (lanes past n repeat the last
+// beam and are dropped).
+template <class T>
+OPENKRASH_LANE_INLINE void LinearBlock(const Model& m, const BodyStates& y,
+                                       const std::vector<BeamState>& base, double dt,
+                                       std::vector<BeamState>& next, Workspace& ws, bool commit,
+                                       const int* beams, int n) {
+  constexpr int W = lanes::Width<T>::value;
+  bk::PoseInput<T> in;
+  bk::LinearInput<T> li;
+  for (int l = 0; l < W; ++l) {
+    const int b = beams[l < n ? l : n - 1];
+    GatherPose(m, y, ws, l, b, in);
+    lanes::At(li.ka, l) = m.beam_ka[b];
+    lanes::At(li.kt, l) = m.beam_kt[b];
+    const auto ky = CondensedBlock(m.beam_kby[b], m.beam_ends[b]);
+    const auto kz = CondensedBlock(m.beam_kbz[b], m.beam_ends[b]);
+    for (int k = 0; k < 3; ++k) lanes::At(li.ky[k], l) = ky[k], lanes::At(li.kz[k], l) = kz[k];
+    for (int k = 0; k < 4; ++k) lanes::At(li.cd[k], l) = m.beam_cdamp[b][k];
+    const BeamState& s0 = base[b];
+    for (int k = 0; k < kBeamQ; ++k) lanes::At(li.q0[k], l) = s0.q[k], lanes::At(li.g0[k], l) = s0.g[k];
+  }
+  bk::Pose<T> p;
+  bk::BeamPoseT(in, p);
+  bk::LinearLoads<T> out;
+  bk::LinearLoadsT(p, li, out);
+  for (int l = 0; l < n; ++l) {
+    const int b = beams[l];
+    AddNodeLoads(m, b, Get(out.F_j, l), Get(out.M_a, l), Get(out.M_b, l), ws);
+    // A trial evaluation's histories are thrown away (the integrator
+    // evaluates again at the state it commits), so only a committing one
+    // books the state the next step starts from, energies and outputs.
+    if (!commit) continue;
+    const BeamState& s0 = base[b];
+    BeamState& s1 = next[b];
+    BeamVec& gt = ws.beam_g_total[b];
+    for (int k = 0; k < kBeamQ; ++k) {
+      s1.q[k] = lanes::At(p.q[k], l);
+      s1.g[k] = lanes::At(out.g[k], l);
+      s1.g_damp[k] = lanes::At(out.gd[k], l);
+      gt[k] = s1.g[k] + s1.g_damp[k];
+    }
+    const double P = lanes::At(out.P, l);
+    s1.strain_work = s0.strain_work + lanes::At(out.dW, l);
+    s1.damping_work = s0.damping_work + 0.5 * (s0.damping_power + P) * dt;
+    s1.damping_power = P;
+    ws.beam_length[b] = lanes::At(p.L, l);
+    BeamStresses(m, b, s1.g, ws.beam_stress[b]);
+  }
+}
+
+// One nonlinear beam (KR hysteresis, hinges, rupture): scalar.
+void NonlinearBeam(const Model& m, int b, const BodyStates& y, const BeamState& s0, BeamState& s1,
+                   double dt, Workspace& ws) {
+  s1 = s0;
+  if (s0.ruptured) {
+    ws.beam_g_total[b] = BeamVec{};
+    return;
+  }
+  bk::PoseInput<double> in;
+  GatherPose(m, y, ws, 0, b, in);
+  bk::Pose<double> p;
+  bk::BeamPoseT(in, p);
+  BeamVec q, qd, dq;
+  for (int k = 0; k < kBeamQ; ++k) q[k] = p.q[k], qd[k] = p.qd[k], dq[k] = q[k] - s0.q[k];
+  const double L = p.L;
+  BeamVec g = s0.g;
+  std::array<double, 2> kr_block{1.0, 1.0};
+  std::array<double, 3> ky, kz;
+  NonlinearUpdate(m, b, s0, s1, q, dq, L, g, kr_block, ky, kz, ws);
+  // Rupture: deflection limits and load interaction curves.
+  if (CheckRupture(m, b, q, g, L, s1)) {
+    s1.ruptured_at = ws.time;
+    s1.q = q;
+    s1.g = BeamVec{};
+    s1.g_damp = BeamVec{};
+    s1.damping_power = 0;
+    ws.beam_g_total[b] = BeamVec{};
+    ws.beam_length[b] = L;
+    return;
+  }
+  // Damping proportional to each block's stiffness, optionally scaled by
+  // the blocks' KR (KRASH 85): a softened beam damps less. Axial and
+  // torsion use the tangent KR of their own direction. The linear kernel
+  // then does the rest with the tangent blocks and these coefficients.
+  bk::LinearInput<double> li;
+  li.ka = m.beam_ka[b];
+  li.kt = m.beam_kt[b];
+  for (int k = 0; k < 3; ++k) li.ky[k] = ky[k], li.kz[k] = kz[k];
+  const auto& cd = m.beam_cdamp[b];
+  const bool dkr = m.beam_damp_kr[b];
+  const auto& krd = ws.beam_kr[b];
+  li.cd[0] = cd[0] * (dkr ? std::max(0.0, krd[0]) : 1.0);
+  li.cd[1] = cd[1] * (dkr ? std::max(0.0, krd[3]) : 1.0);
+  li.cd[2] = cd[2] * (dkr ? std::max(0.0, kr_block[0]) : 1.0);
+  li.cd[3] = cd[3] * (dkr ? std::max(0.0, kr_block[1]) : 1.0);
+  // The kernel's elastic increment is K Δq; the nonlinear g is already
+  // known, so feed it as g0 with Δq = 0 (q0 = q) and add Δq's work here.
+  for (int k = 0; k < kBeamQ; ++k) li.q0[k] = q[k], li.g0[k] = g[k];
+  bk::LinearLoads<double> out;
+  bk::LinearLoadsT(p, li, out);
+  double dW = 0;
+  for (int k = 0; k < kBeamQ; ++k) dW += 0.5 * (s0.g[k] + g[k]) * dq[k];
+  s1.q = q;
+  s1.g = g;
+  for (int k = 0; k < kBeamQ; ++k) s1.g_damp[k] = out.gd[k];
+  s1.strain_work = s0.strain_work + dW;
+  s1.damping_work = s0.damping_work + 0.5 * (s0.damping_power + out.P) * dt;
+  s1.damping_power = out.P;
+  BeamVec& gt = ws.beam_g_total[b];
+  for (int k = 0; k < kBeamQ; ++k) gt[k] = g[k] + out.gd[k];
+  ws.beam_length[b] = L;
+  BeamStresses(m, b, g, ws.beam_stress[b]);
+  AddNodeLoads(m, b, Get(out.F_j, 0), Get(out.M_a, 0), Get(out.M_b, 0), ws);
+}
+
+// All beams in model order: linear ones gathered into blocks of the lane
+// width, nonlinear ones one by one as they come. The order of the load
+// sums is fixed by the model, so results do not depend on the CPU.
+template <class T>
+OPENKRASH_LANE_INLINE void BeamPass(const Model& m, const BodyStates& y,
+                                    const std::vector<BeamState>& base, double dt,
+                                    std::vector<BeamState>& next, Workspace& ws, bool commit) {
+  constexpr int W = lanes::Width<T>::value;
+  int block[W];
+  int n = 0;
+  for (int b = 0; b < m.nbeam; ++b) {
+    if (m.beam_nonlinear[b]) {
+      NonlinearBeam(m, b, y, base[b], next[b], dt, ws);
+      continue;
+    }
+    block[n++] = b;
+    if (n == W) {
+      LinearBlock<T>(m, y, base, dt, next, ws, commit, block, n);
+      n = 0;
+    }
+  }
+  if (n > 0) LinearBlock<T>(m, y, base, dt, next, ws, commit, block, n);
+}
+
+__attribute__((target("avx2"))) void BeamPassAvx2(const Model& m, const BodyStates& y,
+                                                  const std::vector<BeamState>& base, double dt,
+                                                  std::vector<BeamState>& next, Workspace& ws,
+                                                  bool commit) {
+  BeamPass<lanes::D4>(m, y, base, dt, next, ws, commit);
+}
+
+void BeamPassSse2(const Model& m, const BodyStates& y, const std::vector<BeamState>& base,
+                  double dt, std::vector<BeamState>& next, Workspace& ws, bool commit) {
+  BeamPass<lanes::D4>(m, y, base, dt, next, ws, commit);
+}
+
 }  // namespace
 
 const char* DirectionName(int d) {
@@ -202,137 +415,13 @@ double BeamLinearEnergy(const Model& m, int b, const BeamVec& q) {
 
 void ComputeBeamForces(const Model& m, const BodyStates& y,
                        const std::vector<BeamState>& base, double dt,
-                       std::vector<BeamState>& next, Workspace& ws) {
-  for (int b = 0; b < m.nbeam; ++b) {
-    const BeamState& s0 = base[b];
-    BeamState& s1 = next[b];
-    // History that a linear beam never changes (hysteresis, hinges,
-    // rupture) stays equal in both buffers, so only nonlinear beams copy
-    // the whole state: the copy was a third of a linear beam's cost.
-    if (m.beam_nonlinear[b] || s0.ruptured) s1 = s0;
-    if (s0.ruptured) {
-      ws.beam_g_total[b] = BeamVec{};
-      continue;
-    }
-    const int ma = m.beam_mass_i[b], mb = m.beam_mass_j[b];
-
-    // Node positions and the chord.
-    const Vec3 r_i = ws.R_WB[ma] * m.beam_r_i[b];
-    const Vec3 r_j = ws.R_WB[mb] * m.beam_r_j[b];
-    const Vec3 chord = (y.p_W[mb] + r_j) - (y.p_W[ma] + r_i);
-    const double L = chord.norm();
-    const Vec3 ex = chord / L;
-
-    // Co-rotating frame: mean of the end frames, turned so x is the chord.
-    const Quat qi = y.q_WB[ma] * m.beam_q_iE0[b];
-    Quat qj = y.q_WB[mb] * m.beam_q_jE0[b];
-    if (qi.coeffs().dot(qj.coeffs()) < 0) qj.coeffs() = -qj.coeffs();
-    Quat qm;
-    qm.coeffs() = qi.coeffs() + qj.coeffs();
-    qm.normalize();
-    const Quat qE = ShortestArc(qm * Vec3::UnitX(), ex) * qm;
-    const Mat3 R_WE = qE.toRotationMatrix();
-    const Quat qEc = qE.conjugate();
-    const Vec3 th_i = QuatLog(qEc * qi);
-    const Vec3 th_j = QuatLog(qEc * qj);
-
-    BeamVec q;
-    q[0] = L - m.beam_L0[b];
-    q[1] = th_i.x(), q[2] = th_i.y(), q[3] = th_i.z();
-    q[4] = th_j.x(), q[5] = th_j.y(), q[6] = th_j.z();
-
-    // Rates of q from the end velocities, rigid motion removed.
-    const Vec3 v_rel = (y.v_W[mb] + ws.w_W[mb].cross(r_j)) -
-                       (y.v_W[ma] + ws.w_W[ma].cross(r_i));
-    const Vec3 w_E = ex.cross(v_rel) / L + (0.5 * ex.dot(ws.w_W[ma] + ws.w_W[mb])) * ex;
-    const Vec3 dth_i = R_WE.transpose() * (ws.w_W[ma] - w_E);
-    const Vec3 dth_j = R_WE.transpose() * (ws.w_W[mb] - w_E);
-    BeamVec qd;
-    qd[0] = ex.dot(v_rel);
-    qd[1] = dth_i.x(), qd[2] = dth_i.y(), qd[3] = dth_i.z();
-    qd[4] = dth_j.x(), qd[5] = dth_j.y(), qd[6] = dth_j.z();
-
-    // Elastic force, incremental: g ← g + K_t Δq.
-    BeamVec dq;
-    for (int k = 0; k < kBeamQ; ++k) dq[k] = q[k] - s0.q[k];
-    const double ka = m.beam_ka[b], kt = m.beam_kt[b];
-    BeamVec g = s0.g;
-    std::array<double, 2> kr_block{1.0, 1.0};
-    std::array<double, 3> ky, kz;
-    if (!m.beam_nonlinear[b]) {
-      ky = CondensedBlock(m.beam_kby[b], m.beam_ends[b]);
-      kz = CondensedBlock(m.beam_kbz[b], m.beam_ends[b]);
-      g[0] += ka * dq[0];
-      const double dtw = dq[4] - dq[1];
-      g[1] -= kt * dtw;
-      g[4] += kt * dtw;
-      g[2] += ky[0] * dq[2] + ky[1] * dq[5];
-      g[5] += ky[1] * dq[2] + ky[2] * dq[5];
-      g[3] += kz[0] * dq[3] + kz[1] * dq[6];
-      g[6] += kz[1] * dq[3] + kz[2] * dq[6];
-    } else {
-      NonlinearUpdate(m, b, s0, s1, q, dq, L, g, kr_block, ky, kz, ws);
-    }
-
-    // Rupture: deflection limits and load interaction curves.
-    if (CheckRupture(m, b, q, g, L, s1)) {
-      s1.ruptured_at = ws.time;
-      s1.q = q;
-      s1.g = BeamVec{};
-      s1.g_damp = BeamVec{};
-      s1.damping_power = 0;
-      ws.beam_g_total[b] = BeamVec{};
-      ws.beam_length[b] = L;
-      continue;
-    }
-
-    // Damping proportional to each block's stiffness: c = (2ζ/ω) K.
-    // Optionally scaled by the blocks' KR (KRASH 85): a softened beam damps
-    // less. Axial and torsion use the tangent KR of their own direction.
-    const auto& cd = m.beam_cdamp[b];
-    const bool dkr = m.beam_damp_kr[b];
-    const auto& krd = ws.beam_kr[b];
-    const double c0 = cd[0] * (dkr ? std::max(0.0, krd[0]) : 1.0);
-    const double c1 = cd[1] * (dkr ? std::max(0.0, krd[3]) : 1.0);
-    const double c2 = cd[2] * (dkr ? std::max(0.0, kr_block[0]) : 1.0);
-    const double c3 = cd[3] * (dkr ? std::max(0.0, kr_block[1]) : 1.0);
-    BeamVec gd;
-    gd[0] = c0 * ka * qd[0];
-    const double dtwr = qd[4] - qd[1];
-    gd[1] = -c1 * kt * dtwr;
-    gd[4] = c1 * kt * dtwr;
-    gd[2] = c2 * (ky[0] * qd[2] + ky[1] * qd[5]);
-    gd[5] = c2 * (ky[1] * qd[2] + ky[2] * qd[5]);
-    gd[3] = c3 * (kz[0] * qd[3] + kz[1] * qd[6]);
-    gd[6] = c3 * (kz[1] * qd[3] + kz[2] * qd[6]);
-
-    // Energies: trapezoid on the generalised work.
-    double dW = 0, P = 0;
-    for (int k = 0; k < kBeamQ; ++k) {
-      dW += 0.5 * (s0.g[k] + g[k]) * dq[k];
-      P += gd[k] * qd[k];
-    }
-    s1.q = q;
-    s1.g = g;
-    s1.g_damp = gd;
-    s1.strain_work = s0.strain_work + dW;
-    s1.damping_work = s0.damping_work + 0.5 * (s0.damping_power + P) * dt;
-    s1.damping_power = P;
-
-    // Node loads by virtual work.
-    BeamVec gt;
-    for (int k = 0; k < kBeamQ; ++k) gt[k] = g[k] + gd[k];
-    ws.beam_g_total[b] = gt;
-    ws.beam_length[b] = L;
-    BeamStresses(m, b, g, ws.beam_stress[b]);
-    const Vec3 Mi_W = R_WE * Vec3(gt[1], gt[2], gt[3]);
-    const Vec3 Mj_W = R_WE * Vec3(gt[4], gt[5], gt[6]);
-    const Vec3 F_j = -gt[0] * ex + (Mi_W + Mj_W).cross(ex) / L;
-    ws.force_W[mb] += F_j;
-    ws.force_W[ma] -= F_j;
-    ws.torque_W[mb] += r_j.cross(F_j) - Mj_W;
-    ws.torque_W[ma] += -r_i.cross(F_j) - Mi_W;
-  }
+                       std::vector<BeamState>& next, Workspace& ws, Evaluation eval) {
+  // Four beams per AVX register where the CPU has AVX2, two SSE2 halves
+  // otherwise; the same numbers either way (lanes.h).
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  const bool commit = eval == Evaluation::kCommit;
+  if (avx2) BeamPassAvx2(m, y, base, dt, next, ws, commit);
+  else BeamPassSse2(m, y, base, dt, next, ws, commit);
 }
 
 }  // namespace openkrash

@@ -61,9 +61,12 @@ const char* DirectionName(int d);  // "x", "y", "z", "rx", "ry", "rz"
 // Beam loads for all beams at kinematics y. Reads the committed histories
 // `base`, writes the advanced histories to `next` (same size), adds the
 // node loads to ws.force_W / ws.torque_W. ws.R_WB and ws.w_W must be set.
+// A trial evaluation leaves linear beams' histories in `next`, their
+// energies and ws's per-beam outputs unwritten (see Evaluation).
 void ComputeBeamForces(const Model& model, const BodyStates& y,
                        const std::vector<BeamState>& base, double dt,
-                       std::vector<BeamState>& next, Workspace& ws);
+                       std::vector<BeamState>& next, Workspace& ws,
+                       Evaluation eval = Evaluation::kCommit);
 
 // The six KRASH deflections (x, y, z, θx, θy, θz) from q and length L.
 std::array<double, 6> BeamDeflections(const BeamVec& q, double L);

@@ -28,7 +28,7 @@ void ApplyKinematicMasses(const Model& m, double t, BodyStates& y) {
 
 void ComputeAccelerations(const Model& m, double t, const BodyStates& y,
                           const Histories& base, double dt, Histories& next,
-                          BodyRates& f, Workspace& ws) {
+                          BodyRates& f, Workspace& ws, Evaluation eval) {
   ws.time = t;
   for (int i = 0; i < m.nmass; ++i) {
     ws.R_WB[i] = y.q_WB[i].toRotationMatrix();
@@ -37,7 +37,7 @@ void ComputeAccelerations(const Model& m, double t, const BodyStates& y,
     ws.torque_W[i].setZero();
   }
 
-  ComputeBeamForces(m, y, base.beams, dt, next.beams, ws);
+  ComputeBeamForces(m, y, base.beams, dt, next.beams, ws, eval);
   ComputeSpringForces(m, t, y, base.springs, dt, next.springs, ws);
 
   // Power into the structure from outside: lift, prescribed loads, and the

@@ -14,7 +14,8 @@ namespace openkrash {
 // Also sets ws.external_power (lift, prescribed loads and motions).
 void ComputeAccelerations(const Model& model, double t, const BodyStates& y,
                           const Histories& base, double dt, Histories& next,
-                          BodyRates& f, Workspace& ws);
+                          BodyRates& f, Workspace& ws,
+                          Evaluation eval = Evaluation::kCommit);
 
 // Kinematic masses (fixed, prescribed) follow their motion exactly.
 void ApplyKinematicMasses(const Model& model, double t, BodyStates& y);

@@ -51,7 +51,7 @@ void StepKrash(const Model& m, State& s, Workspace& ws) {
       yp.w_B[i] = s.y.w_B[i] + h * s.f.dw_B[i];
     }
     ApplyKinematicMasses(m, s.t + h, yp);
-    ComputeAccelerations(m, s.t + h, yp, s.h, h, ws.h_trial, ws.f_trial, ws);
+    ComputeAccelerations(m, s.t + h, yp, s.h, h, ws.h_trial, ws.f_trial, ws, Evaluation::kTrial);
     for (int i = 0; i < n; ++i) {
       const Vec3 jerk = ws.f_trial.a_W[i] - s.f.a_W[i];        // ȧ Δt
       const Vec3 djerk = ws.f_trial.dw_B[i] - s.f.dw_B[i];
@@ -72,7 +72,7 @@ void StepKrash(const Model& m, State& s, Workspace& ws) {
     yp.q_WB[i].normalize();
   }
   ApplyKinematicMasses(m, s.t + h, yp);
-  ComputeAccelerations(m, s.t + h, yp, s.h, h, ws.h_trial, ws.f_trial, ws);
+  ComputeAccelerations(m, s.t + h, yp, s.h, h, ws.h_trial, ws.f_trial, ws, Evaluation::kTrial);
 
   // Corrector and blend, written over y(t-Δt), which is no longer needed.
   BodyStates& yn = s.y_prev;

@@ -99,6 +99,11 @@ struct State {
   RunStatus status = RunStatus::kRunning;
 };
 
+// What an evaluation of f(y) is for. A trial one (KRASH predictor, the
+// self-start) only needs the loads: the integrator evaluates again at the
+// state it commits, whose histories, energies and outputs are kept.
+enum class Evaluation { kTrial, kCommit };
+
 // Per-step scratch, sized once by MakeWorkspace(); Step() never allocates.
 struct Workspace {
   BodyStates y_trial;

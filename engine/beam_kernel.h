@@ -1,0 +1,287 @@
+#pragma once
+// The beam kernel of beam.h, written once over a lane type T (lanes.h):
+// T = double evaluates one beam, T = lanes::D4 four at a time. Two parts:
+//   BeamPoseT    where the beam is: node offsets, chord, co-rotating frame
+//                E, the seven coordinates q and their rates (every beam);
+//   LinearLoadsT the linear incremental force g + K Δq, stiffness-
+//                proportional damping and the node loads (linear beams;
+//                nonlinear beams run their own update on a scalar pose).
+// Plain structs, no Eigen: everything inlines into the batch loop, which
+// is what lets the compiler keep the four beams in vector registers.
+// The only branches that depend on data, the shortest-arc degenerate case
+// and the large-angle rotation log, go to scalar code per lane, through
+// the same formulas, so a batch result equals the one-beam result bit for
+// bit.
+#include "engine/lanes.h"
+#include "engine/math.h"
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+namespace openkrash::beam_kernel {
+
+using lanes::Sqrt;
+using lanes::Bc;
+using lanes::Where;
+
+template <class T>
+struct V3 {
+  T x, y, z;
+};
+template <class T>
+OPENKRASH_LANE_INLINE V3<T> operator+(const V3<T>& a, const V3<T>& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+template <class T>
+OPENKRASH_LANE_INLINE V3<T> operator-(const V3<T>& a, const V3<T>& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+template <class T>
+OPENKRASH_LANE_INLINE V3<T> operator-(const V3<T>& a) {
+  return {-a.x, -a.y, -a.z};
+}
+template <class T>
+OPENKRASH_LANE_INLINE V3<T> Scale(const T& s, const V3<T>& a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+template <class T>
+OPENKRASH_LANE_INLINE T Dot(const V3<T>& a, const V3<T>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+template <class T>
+OPENKRASH_LANE_INLINE V3<T> Cross(const V3<T>& a, const V3<T>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+// Row-major 3×3.
+template <class T>
+struct M3 {
+  T m[9];
+};
+template <class T>
+OPENKRASH_LANE_INLINE V3<T> Mul(const M3<T>& R, const V3<T>& v) {
+  return {R.m[0] * v.x + R.m[1] * v.y + R.m[2] * v.z, R.m[3] * v.x + R.m[4] * v.y + R.m[5] * v.z,
+          R.m[6] * v.x + R.m[7] * v.y + R.m[8] * v.z};
+}
+template <class T>
+OPENKRASH_LANE_INLINE V3<T> MulT(const M3<T>& R, const V3<T>& v) {
+  return {R.m[0] * v.x + R.m[3] * v.y + R.m[6] * v.z, R.m[1] * v.x + R.m[4] * v.y + R.m[7] * v.z,
+          R.m[2] * v.x + R.m[5] * v.y + R.m[8] * v.z};
+}
+
+template <class T>
+struct Q4 {
+  T w, x, y, z;
+};
+template <class T>
+OPENKRASH_LANE_INLINE Q4<T> Mul(const Q4<T>& a, const Q4<T>& b) {
+  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z,
+          a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
+          a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+}
+// conj(a) · b: b seen from frame a.
+template <class T>
+OPENKRASH_LANE_INLINE Q4<T> ConjMul(const Q4<T>& a, const Q4<T>& b) {
+  return {a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z,
+          a.w * b.x - a.x * b.w - a.y * b.z + a.z * b.y,
+          a.w * b.y + a.x * b.z - a.y * b.w - a.z * b.x,
+          a.w * b.z - a.x * b.y + a.y * b.x - a.z * b.w};
+}
+
+// Rotation vector of a unit quaternion: QuatLog (math.h), lane by lane.
+// Small angles use its series on all lanes at once; a lane past the
+// series' range is recomputed by QuatLog itself.
+OPENKRASH_LANE_INLINE V3<double> Log(const Q4<double>& q) {
+  const Vec3 r = QuatLog(Quat(q.w, q.x, q.y, q.z));
+  return {r.x(), r.y(), r.z()};
+}
+OPENKRASH_LANE_INLINE V3<lanes::D4> Log(const Q4<lanes::D4>& q) {
+  using lanes::D4;
+  const D4 sign = Where(q.w < 0, lanes::Splat(-1.0), lanes::Splat(1.0));
+  const D4 w = sign * q.w, x = sign * q.x, y = sign * q.y, z = sign * q.z;
+  const D4 s2 = x * x + y * y + z * z;
+  const D4 w2 = w * w;
+  const D4 x2 = s2 / w2;
+  const D4 f = 1.0 - x2 * (1.0 / 3 - x2 * (1.0 / 5 - x2 * (1.0 / 7 - x2 * (1.0 / 9))));
+  const D4 k = (2.0 * f) / w;
+  V3<D4> r{k * x, k * y, k * z};
+  // The same test as QuatLog's, operation for operation, so a lane takes
+  // the branch the scalar code would.
+  const lanes::M4 small = s2 < (0.0025 * w) * w;
+  if (!lanes::All(small)) {
+    for (int l = 0; l < lanes::kWidth; ++l) {
+      if (small[l]) continue;
+      const V3<double> rl = Log(Q4<double>{q.w[l], q.x[l], q.y[l], q.z[l]});
+      r.x[l] = rl.x, r.y[l] = rl.y, r.z[l] = rl.z;
+    }
+  }
+  return r;
+}
+
+// What the pose needs of the two end masses and of the beam.
+template <class T>
+struct PoseInput {
+  M3<T> R_a, R_b;             // body rotation matrices
+  V3<T> p_a, p_b, v_a, v_b;   // c.g. position and velocity
+  V3<T> w_a, w_b;             // angular velocity, ground axes
+  Q4<T> q_a, q_b;             // attitudes
+  V3<T> r_iB, r_jB;           // node offsets, body axes
+  Q4<T> q_iE0, q_jE0;         // beam frame at the ends, body axes
+  T L0;
+};
+
+template <class T>
+struct Pose {
+  V3<T> r_i, r_j;  // node offsets from the c.g.s, ground axes
+  V3<T> ex;        // unit chord i → j
+  T L;
+  M3<T> R_WE;      // co-rotating frame
+  T q[7], qd[7];
+};
+
+// Shortest arc turning unit xm onto unit ex, times qm, for a lane where
+// the two are opposite (the arc's axis is then arbitrary): math.h's.
+OPENKRASH_LANE_INLINE Q4<double> ArcOppositeTimes(const V3<double>& xm, const V3<double>& ex,
+                                                  const Q4<double>& qm) {
+  const Quat a = ShortestArc(Vec3(xm.x, xm.y, xm.z), Vec3(ex.x, ex.y, ex.z));
+  const Quat r = a * Quat(qm.w, qm.x, qm.y, qm.z);
+  return {r.w(), r.x(), r.y(), r.z()};
+}
+
+// The arc is well defined unless xm and ex are (nearly) opposite.
+OPENKRASH_LANE_INLINE bool ArcRegular(double c) { return c > -1.0 + 1e-12; }
+OPENKRASH_LANE_INLINE lanes::M4 ArcRegular(lanes::D4 c) { return c > -1.0 + 1e-12; }
+
+template <class T>
+OPENKRASH_LANE_INLINE void PatchOppositeArc(const V3<T>& xm, const V3<T>& ex, const Q4<T>& qm,
+                                            const T& c, Q4<T>& qE) {
+  const auto regular = ArcRegular(c);
+  if (lanes::All(regular)) return;
+  for (int l = 0; l < lanes::Width<T>::value; ++l) {
+    if (lanes::At(c, l) > -1.0 + 1e-12) continue;
+    using lanes::At;
+    const Q4<double> r = ArcOppositeTimes({At(xm.x, l), At(xm.y, l), At(xm.z, l)},
+                                          {At(ex.x, l), At(ex.y, l), At(ex.z, l)},
+                                          {At(qm.w, l), At(qm.x, l), At(qm.y, l), At(qm.z, l)});
+    At(qE.w, l) = r.w, At(qE.x, l) = r.x, At(qE.y, l) = r.y, At(qE.z, l) = r.z;
+  }
+}
+
+template <class T>
+OPENKRASH_LANE_INLINE void BeamPoseT(const PoseInput<T>& in, Pose<T>& p) {
+  p.r_i = Mul(in.R_a, in.r_iB);
+  p.r_j = Mul(in.R_b, in.r_jB);
+  const V3<T> chord = (in.p_b + p.r_j) - (in.p_a + p.r_i);
+  const T L = Sqrt(Dot(chord, chord));
+  const T inv_L = 1.0 / L;
+  const V3<T> ex = Scale(inv_L, chord);
+  p.L = L;
+  p.ex = ex;
+
+  // Co-rotating frame: mean of the end frames, turned so x is the chord.
+  const Q4<T> qi = Mul(in.q_a, in.q_iE0);
+  Q4<T> qj = Mul(in.q_b, in.q_jE0);
+  const T dij = qi.w * qj.w + qi.x * qj.x + qi.y * qj.y + qi.z * qj.z;
+  const T sj = Where(dij < 0, Bc<T>(-1.0), Bc<T>(1.0));
+  qj = {sj * qj.w, sj * qj.x, sj * qj.y, sj * qj.z};
+  Q4<T> qm{qi.w + qj.w, qi.x + qj.x, qi.y + qj.y, qi.z + qj.z};
+  const T nm = 1.0 / Sqrt(qm.w * qm.w + qm.x * qm.x + qm.y * qm.y + qm.z * qm.z);
+  qm = {qm.w * nm, qm.x * nm, qm.y * nm, qm.z * nm};
+  // x axis of the mean frame, and the shortest arc that turns it onto ex.
+  const V3<T> xm{1.0 - 2.0 * (qm.y * qm.y + qm.z * qm.z), 2.0 * (qm.x * qm.y + qm.w * qm.z),
+                 2.0 * (qm.x * qm.z - qm.w * qm.y)};
+  const T c = Dot(xm, ex);
+  const V3<T> v = Cross(xm, ex);
+  const T c1 = 1.0 + c;
+  const T na = 1.0 / Sqrt(c1 * c1 + Dot(v, v));
+  Q4<T> qE = Mul(Q4<T>{c1 * na, v.x * na, v.y * na, v.z * na}, qm);
+  PatchOppositeArc(xm, ex, qm, c, qE);
+
+  const T xx = qE.x * qE.x, yy = qE.y * qE.y, zz = qE.z * qE.z;
+  const T xy = qE.x * qE.y, xz = qE.x * qE.z, yz = qE.y * qE.z;
+  const T wx = qE.w * qE.x, wy = qE.w * qE.y, wz = qE.w * qE.z;
+  M3<T>& R = p.R_WE;
+  R.m[0] = 1.0 - 2.0 * (yy + zz), R.m[1] = 2.0 * (xy - wz), R.m[2] = 2.0 * (xz + wy);
+  R.m[3] = 2.0 * (xy + wz), R.m[4] = 1.0 - 2.0 * (xx + zz), R.m[5] = 2.0 * (yz - wx);
+  R.m[6] = 2.0 * (xz - wy), R.m[7] = 2.0 * (yz + wx), R.m[8] = 1.0 - 2.0 * (xx + yy);
+  const V3<T> th_i = Log(ConjMul(qE, qi));
+  const V3<T> th_j = Log(ConjMul(qE, qj));
+  p.q[0] = L - in.L0;
+  p.q[1] = th_i.x, p.q[2] = th_i.y, p.q[3] = th_i.z;
+  p.q[4] = th_j.x, p.q[5] = th_j.y, p.q[6] = th_j.z;
+
+  // Rates of q from the end velocities, rigid motion removed.
+  const V3<T> v_rel = (in.v_b + Cross(in.w_b, p.r_j)) - (in.v_a + Cross(in.w_a, p.r_i));
+  const V3<T> w_E = Scale(inv_L, Cross(ex, v_rel)) + Scale(T(0.5 * Dot(ex, in.w_a + in.w_b)), ex);
+  const V3<T> dth_i = MulT(R, in.w_a - w_E);
+  const V3<T> dth_j = MulT(R, in.w_b - w_E);
+  p.qd[0] = Dot(ex, v_rel);
+  p.qd[1] = dth_i.x, p.qd[2] = dth_i.y, p.qd[3] = dth_i.z;
+  p.qd[4] = dth_j.x, p.qd[5] = dth_j.y, p.qd[6] = dth_j.z;
+}
+
+// A linear beam's stiffness (bending blocks condensed for its end fixity)
+// and damping coefficients, and its committed forces.
+template <class T>
+struct LinearInput {
+  T ka, kt, ky[3], kz[3], cd[4];
+  T q0[7], g0[7];
+};
+
+template <class T>
+struct LinearLoads {
+  T g[7], gd[7];        // elastic and damping generalised forces
+  V3<T> F_j;            // force on node j (node i gets -F_j)
+  V3<T> M_a, M_b;       // moments on the two masses about their c.g.s
+  T dW, P;              // ½(g0 + g)·Δq and damping power gd·q̇
+};
+
+template <class T>
+OPENKRASH_LANE_INLINE void LinearLoadsT(const Pose<T>& p, const LinearInput<T>& in,
+                                        LinearLoads<T>& out) {
+  T dq[7];
+  for (int k = 0; k < 7; ++k) dq[k] = p.q[k] - in.q0[k];
+  T* g = out.g;
+  for (int k = 0; k < 7; ++k) g[k] = in.g0[k];
+  // Elastic force, incremental: g ← g + K Δq.
+  g[0] += in.ka * dq[0];
+  const T dtw = dq[4] - dq[1];
+  g[1] -= in.kt * dtw;
+  g[4] += in.kt * dtw;
+  g[2] += in.ky[0] * dq[2] + in.ky[1] * dq[5];
+  g[5] += in.ky[1] * dq[2] + in.ky[2] * dq[5];
+  g[3] += in.kz[0] * dq[3] + in.kz[1] * dq[6];
+  g[6] += in.kz[1] * dq[3] + in.kz[2] * dq[6];
+  // Damping proportional to each block's stiffness: c = (2ζ/ω) K.
+  const T* qd = p.qd;
+  T* gd = out.gd;
+  gd[0] = in.cd[0] * in.ka * qd[0];
+  const T dtwr = qd[4] - qd[1];
+  gd[1] = -in.cd[1] * in.kt * dtwr;
+  gd[4] = in.cd[1] * in.kt * dtwr;
+  gd[2] = in.cd[2] * (in.ky[0] * qd[2] + in.ky[1] * qd[5]);
+  gd[5] = in.cd[2] * (in.ky[1] * qd[2] + in.ky[2] * qd[5]);
+  gd[3] = in.cd[3] * (in.kz[0] * qd[3] + in.kz[1] * qd[6]);
+  gd[6] = in.cd[3] * (in.kz[1] * qd[3] + in.kz[2] * qd[6]);
+  // Energies: trapezoid on the generalised work.
+  T dW = 0.5 * (in.g0[0] + g[0]) * dq[0];
+  T P = gd[0] * qd[0];
+  for (int k = 1; k < 7; ++k) {
+    dW += 0.5 * (in.g0[k] + g[k]) * dq[k];
+    P += gd[k] * qd[k];
+  }
+  out.dW = dW;
+  out.P = P;
+  // Node loads by virtual work (beam.h).
+  const V3<T> Mi = Mul(p.R_WE, V3<T>{g[1] + gd[1], g[2] + gd[2], g[3] + gd[3]});
+  const V3<T> Mj = Mul(p.R_WE, V3<T>{g[4] + gd[4], g[5] + gd[5], g[6] + gd[6]});
+  const T inv_L = 1.0 / p.L;
+  out.F_j = Scale(T(-(g[0] + gd[0])), p.ex) + Scale(inv_L, Cross(Mi + Mj, p.ex));
+  out.M_b = Cross(p.r_j, out.F_j) - Mj;
+  out.M_a = -Cross(p.r_i, out.F_j) - Mi;
+}
+
+}  // namespace openkrash::beam_kernel
+
+#pragma GCC diagnostic pop
