@@ -35,25 +35,6 @@ inline std::array<double, 3> TangentBlock(const std::array<double, 3>& k,
   return CondensedBlock(k, e);
 }
 
-// Axial σ and the largest outer-fibre stress at each end (axial plus both
-// bendings at the extreme fibres), and the larger fibre stress over yield.
-void BeamStresses(const Model& m, int b, const BeamVec& g, std::array<double, 4>& out) {
-  const auto& s = m.beam_section[b];  // A, Iy, Iz, J, cy, cz
-  if (s[0] <= 0) {
-    out = {0, 0, 0, 0};
-    return;
-  }
-  const double sa = g[0] / s[0];
-  auto fibre = [&](double My, double Mz) {
-    double v = std::abs(sa);
-    if (s[1] > 0) v += std::abs(My) * s[5] / s[1];
-    if (s[2] > 0) v += std::abs(Mz) * s[4] / s[2];
-    return v;
-  };
-  const double fi = fibre(g[2], g[3]), fj = fibre(g[5], g[6]);
-  out = {sa, fi, fj, m.beam_yield[b] > 0 ? std::max(fi, fj) / m.beam_yield[b] : 0.0};
-}
-
 // The Figure-6 update of every direction with a curve, the coupled-block
 // governors and the plastic hinges (see beam.h).
 void NonlinearUpdate(const Model& m, int b, const BeamState& s0, BeamState& s1, const BeamVec& q,
@@ -276,7 +257,6 @@ OPENKRASH_LANE_INLINE void LinearBlock(const Model& m, const BodyStates& y,
     s1.damping_work = s0.damping_work + 0.5 * (s0.damping_power + P) * dt;
     s1.damping_power = P;
     ws.beam_length[b] = lanes::At(p.L, l);
-    BeamStresses(m, b, s1.g, ws.beam_stress[b]);
   }
 }
 
@@ -341,7 +321,6 @@ void NonlinearBeam(const Model& m, int b, const BodyStates& y, const BeamState& 
   BeamVec& gt = ws.beam_g_total[b];
   for (int k = 0; k < kBeamQ; ++k) gt[k] = g[k] + out.gd[k];
   ws.beam_length[b] = L;
-  BeamStresses(m, b, g, ws.beam_stress[b]);
   AddNodeLoads(m, b, Get(out.F_j, 0), Get(out.M_a, 0), Get(out.M_b, 0), ws);
 }
 
@@ -388,6 +367,20 @@ const char* DirectionName(int d) {
   return d >= 0 && d < 6 ? kNames[d] : "?";
 }
 
+std::array<double, 4> BeamStresses(const Model& m, int b, const BeamVec& g) {
+  const auto& s = m.beam_section[b];  // A, Iy, Iz, J, cy, cz
+  if (s[0] <= 0) return {0, 0, 0, 0};
+  const double sa = g[0] / s[0];
+  auto fibre = [&](double My, double Mz) {
+    double v = std::abs(sa);
+    if (s[1] > 0) v += std::abs(My) * s[5] / s[1];
+    if (s[2] > 0) v += std::abs(Mz) * s[4] / s[2];
+    return v;
+  };
+  const double fi = fibre(g[2], g[3]), fj = fibre(g[5], g[6]);
+  return {sa, fi, fj, m.beam_yield[b] > 0 ? std::max(fi, fj) / m.beam_yield[b] : 0.0};
+}
+
 std::array<double, 6> BeamDeflections(const BeamVec& q, double L) {
   return {q[0], -L * q[3], L * q[2], q[4] - q[1], q[5] - q[2], q[6] - q[3]};
 }
@@ -415,13 +408,23 @@ double BeamLinearEnergy(const Model& m, int b, const BeamVec& q) {
 
 void ComputeBeamForces(const Model& m, const BodyStates& y,
                        const std::vector<BeamState>& base, double dt,
-                       std::vector<BeamState>& next, Workspace& ws, Evaluation eval) {
+                       std::vector<BeamState>& next, Workspace& ws, Evaluation eval,
+                       BeamBatching batching) {
   // Four beams per AVX register where the CPU has AVX2, two SSE2 halves
   // otherwise; the same numbers either way (lanes.h).
-  static const bool avx2 = __builtin_cpu_supports("avx2");
   const bool commit = eval == Evaluation::kCommit;
-  if (avx2) BeamPassAvx2(m, y, base, dt, next, ws, commit);
-  else BeamPassSse2(m, y, base, dt, next, ws, commit);
+  if (batching == BeamBatching::kAuto)
+    batching = CpuHasAvx2() ? BeamBatching::kAvx2 : BeamBatching::kSse2;
+  switch (batching) {
+    case BeamBatching::kAvx2: BeamPassAvx2(m, y, base, dt, next, ws, commit); break;
+    case BeamBatching::kSse2: BeamPassSse2(m, y, base, dt, next, ws, commit); break;
+    default: BeamPass<double>(m, y, base, dt, next, ws, commit); break;
+  }
+}
+
+bool CpuHasAvx2() {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2;
 }
 
 }  // namespace openkrash

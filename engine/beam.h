@@ -63,10 +63,24 @@ const char* DirectionName(int d);  // "x", "y", "z", "rx", "ry", "rz"
 // node loads to ws.force_W / ws.torque_W. ws.R_WB and ws.w_W must be set.
 // A trial evaluation leaves linear beams' histories in `next`, their
 // energies and ws's per-beam outputs unwritten (see Evaluation).
+//
+// Linear beams go through the kernel (beam_kernel.h) four at a time; which
+// instructions do it is `batching` (kAuto: AVX2 where the CPU has it, else
+// SSE2). Every choice gives the same numbers for a model of linear beams;
+// tests use the others to show it.
+enum class BeamBatching { kAuto, kOneByOne, kSse2, kAvx2 };
 void ComputeBeamForces(const Model& model, const BodyStates& y,
                        const std::vector<BeamState>& base, double dt,
                        std::vector<BeamState>& next, Workspace& ws,
-                       Evaluation eval = Evaluation::kCommit);
+                       Evaluation eval = Evaluation::kCommit,
+                       BeamBatching batching = BeamBatching::kAuto);
+bool CpuHasAvx2();
+
+// Axial σ = N/A, the largest outer-fibre σ at end i and at end j (axial
+// plus both bendings at the extreme fibres cy, cz) and the larger fibre
+// stress over yield (0 when unknown), from elastic generalised forces g.
+// Zero for a beam given by stiffnesses. Evaluated at output steps only.
+std::array<double, 4> BeamStresses(const Model& model, int beam, const BeamVec& g);
 
 // The six KRASH deflections (x, y, z, θx, θy, θz) from q and length L.
 std::array<double, 6> BeamDeflections(const BeamVec& q, double L);

@@ -146,7 +146,8 @@ void SampleChannels(const Model& m, const State& s, const Workspace& ws, const M
     for (int k = 0; k < 6; ++k) *r++ = ws.beam_kr[b][k];
     for (int k = 0; k < 6; ++k) *r++ = ws.beam_branch[b][k];
     for (int k = 0; k < 6; ++k) *r++ = ws.beam_perm_set[b][k];
-    for (int k = 0; k < 4; ++k) *r++ = ws.beam_stress[b][k];
+    const auto st = BeamStresses(m, b, s.h.beams[b].g);
+    for (int k = 0; k < 4; ++k) *r++ = st[k];
     *r++ = s.h.beams[b].strain_work;
     *r++ = s.h.beams[b].damping_work;
   }

@@ -24,33 +24,19 @@ LagFilter LagFilter::FromCornerHz(double fc) {
   return LagFilter(1.0 / (2.0 * std::numbers::pi * fc));
 }
 
-void LagFilter::UpdateDecay(double dt) {
-  if (dt == cached_dt_) return;
+void LagFilter::SetDecay(double dt) {
   cached_dt_ = dt;
   if (tau_ == 0.0) {
     decay_ = 0.0;
     one_minus_ = 1.0;
+    ramp_gain_ = 0.0;  // with E = 0: y1 = x1
     return;
   }
   const double r = dt / tau_;
   decay_ = std::exp(-r);
   one_minus_ = -std::expm1(-r);
-}
-
-double LagFilter::Step(double x, double dt) {
-  UpdateDecay(dt);
-  if (tau_ == 0.0) {
-    x_prev_ = x;
-    return y_ = x;
-  }
-  // y1 = x1 - s tau + (y0 - x0 + s tau) E, written so that s tau (1 - E)
-  // keeps its digits when dt << tau: s tau (1 - E) = (x1 - x0) (1 - E)/r.
-  const double r = dt / tau_;
-  const double ramp = (r > 1e-8) ? (x - x_prev_) * one_minus_ / r
-                                 : (x - x_prev_) * (1.0 - 0.5 * r);
-  y_ = x + (y_ - x_prev_) * decay_ - ramp;
-  x_prev_ = x;
-  return y_;
+  // s tau (1 - E) = (x1 - x0) (1 - E)/r keeps its digits when dt << tau.
+  ramp_gain_ = r > 1e-8 ? one_minus_ / r : 1.0 - 0.5 * r;
 }
 
 double LagFilter::StepHeld(double x, double dt) {

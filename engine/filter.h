@@ -69,8 +69,16 @@ class LagFilter {
     x_prev_ = x0;
   }
 
-  // Advance by dt > 0 with the input linear from the previous x to this x.
-  double Step(double x, double dt);
+  // Advance by dt > 0 with the input linear from the previous x to this x:
+  //   y1 = x1 - s tau + (y0 - x0 + s tau) E,  s = (x1 - x0)/dt, E = e^(-dt/tau).
+  // Inline: every mass runs three of these per integration step. With
+  // tau = 0 both gains are 0, so y1 = x1.
+  double Step(double x, double dt) {
+    UpdateDecay(dt);
+    y_ = x + (y_ - x_prev_) * decay_ - (x - x_prev_) * ramp_gain_;
+    x_prev_ = x;
+    return y_;
+  }
   // Advance by dt > 0 with the input held at x over the step.
   double StepHeld(double x, double dt);
 
@@ -79,7 +87,10 @@ class LagFilter {
 
  private:
   // exp(-dt/tau) and 1 - exp(-dt/tau), cached for the last dt seen.
-  void UpdateDecay(double dt);
+  void UpdateDecay(double dt) {
+    if (dt != cached_dt_) SetDecay(dt);
+  }
+  void SetDecay(double dt);
 
   double tau_;
   double y_ = 0.0;
@@ -87,6 +98,7 @@ class LagFilter {
   double cached_dt_ = -1.0;
   double decay_ = 0.0;      // exp(-dt/tau)
   double one_minus_ = 1.0;  // 1 - exp(-dt/tau), via expm1 for small dt/tau
+  double ramp_gain_ = 1.0;  // (1 - exp(-dt/tau)) tau/dt
 };
 
 // Channel frequency class -> design frequency 2.0775 CFC (Hz) of one pass.

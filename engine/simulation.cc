@@ -68,7 +68,6 @@ Workspace MakeWorkspace(const Model& m) {
   ws.beam_kr.assign(m.nbeam, {1, 1, 1, 1, 1, 1});
   ws.beam_perm_set.assign(m.nbeam, {});
   ws.beam_branch.assign(m.nbeam, {});
-  ws.beam_stress.assign(m.nbeam, {});
   return ws;
 }
 

@@ -121,9 +121,6 @@ struct Workspace {
   std::vector<std::array<double, 6>> beam_kr;         // KR per direction x,y,z,θx,θy,θz
   std::vector<std::array<double, 6>> beam_perm_set;   // permanent set per direction
   std::vector<std::array<int, 6>> beam_branch;        // hysteresis mode per direction
-  // Stresses: axial σ = N/A, largest outer-fibre σ at end i and end j
-  // (axial ± bending with cy, cz), and the larger fibre stress over yield.
-  std::vector<std::array<double, 4>> beam_stress;
   double external_power = 0;
   double time = 0;  // of the evaluation in progress
 };

@@ -272,7 +272,7 @@ TEST_CASE("a beam section can name a bundled material and reports stress over yi
   CHECK(r.m.beam_ka[0] == Approx(FindMaterial("Al-2024-T3")->E * 1e-4));
   REQUIRE(r.m.beam_yield[0] > 2e8);
   r.Place(Vec3(1.001, 0, 0), Quat::Identity());
-  const auto& st = r.ws.beam_stress[0];
+  const auto st = BeamStresses(r.m, 0, r.beam().g);
   CHECK(st[0] == Approx(r.beam().g[0] / 1e-4));
   CHECK(st[3] == Approx(std::abs(st[0]) / r.m.beam_yield[0]));
 }
