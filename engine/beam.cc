@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "engine/beam_kernel.h"
 #include "engine/lanes.h"
@@ -37,14 +38,15 @@ inline std::array<double, 3> TangentBlock(const std::array<double, 3>& k,
 
 // The Figure-6 update of every direction with a curve, the coupled-block
 // governors and the plastic hinges (see beam.h).
-void NonlinearUpdate(const Model& m, int b, const BeamState& s0, BeamState& s1, const BeamVec& q,
+void NonlinearUpdate(const Model& m, int b, const BeamVec& q0, const BeamNonlinearState& s0,
+                     BeamNonlinearState& s1, const BeamVec& q,
                      const BeamVec& dq, double L, BeamVec& g, std::array<double, 2>& kr_block,
                      std::array<double, 3>& ky_out, std::array<double, 3>& kz_out,
                      Workspace& ws) {
   const auto& curve = m.beam_curve[b];
   const auto& kdir = m.beam_kdir[b];
   const std::array<double, 6> d1 = BeamDeflections(q, L);
-  const std::array<double, 6> d0 = BeamDeflections(s0.q, L);
+  const std::array<double, 6> d0 = BeamDeflections(q0, L);
   auto& kr_out = ws.beam_kr[b];
   double secant[6];
   for (int d = 0; d < 6; ++d) {
@@ -158,46 +160,103 @@ bool CheckRupture(const Model& m, int b, const BeamVec& q, const BeamVec& g, dou
 
 namespace bk = beam_kernel;
 
-// --- gathers: one beam's inputs into lane l of the kernel's structs ---
+// --- lanes in and out -------------------------------------------------
+// Field order of Model::BeamBlock::c.
+enum BlockField : int {
+  kBlockRi = 0,    // node offset i, body axes (3)
+  kBlockRj = 3,    // node offset j (3)
+  kBlockQi = 6,    // beam frame at end i in its body, w x y z (4)
+  kBlockQj = 10,   // at end j (4)
+  kBlockL0 = 14,
+  kBlockKa = 15,
+  kBlockKt = 16,
+  kBlockKy = 17,   // bending block about y, condensed for the end fixity (3)
+  kBlockKz = 20,   // about z (3)
+  kBlockCd = 23,   // damping coefficients (4)
+  kBlockFields = 27,
+};
+static_assert(kBlockFields == std::tuple_size_v<decltype(Model::BeamBlock::c)>);
+
+// Reads lane values: a D4 takes all four lanes, a double takes lane l.
+// Building a D4 from four scalars in registers (not stores then a vector
+// load) keeps store forwarding out of the gathers.
 template <class T>
-OPENKRASH_LANE_INLINE void Put(bk::V3<T>& d, int l, const Vec3& v) {
-  lanes::At(d.x, l) = v.x(), lanes::At(d.y, l) = v.y(), lanes::At(d.z, l) = v.z();
-}
-template <class T>
-OPENKRASH_LANE_INLINE void Put(bk::Q4<T>& d, int l, const Quat& q) {
-  lanes::At(d.w, l) = q.w(), lanes::At(d.x, l) = q.x(), lanes::At(d.y, l) = q.y(),
-                lanes::At(d.z, l) = q.z();
-}
-template <class T>
-OPENKRASH_LANE_INLINE void Put(bk::M3<T>& d, int l, const Mat3& R) {
-  const double* c = R.data();  // column-major
-  for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) lanes::At(d.m[3 * r + k], l) = c[3 * k + r];
-}
+struct LaneIO;
+template <>
+struct LaneIO<double> {
+  int l = 0;
+  OPENKRASH_LANE_INLINE double Block(const std::array<double, 4>& a) const { return a[l]; }
+  OPENKRASH_LANE_INLINE double Gather(const double* const* p, int o) const { return p[0][o]; }
+};
+template <>
+struct LaneIO<lanes::D4> {
+  OPENKRASH_LANE_INLINE lanes::D4 Block(const std::array<double, 4>& a) const {
+    lanes::D4 v;
+    std::memcpy(&v, a.data(), sizeof v);
+    return v;
+  }
+  OPENKRASH_LANE_INLINE lanes::D4 Gather(const double* const* p, int o) const {
+    return lanes::D4{p[0][o], p[1][o], p[2][o], p[3][o]};
+  }
+};
+
 template <class T>
 OPENKRASH_LANE_INLINE Vec3 Get(const bk::V3<T>& v, int l) {
   return Vec3(lanes::At(v.x, l), lanes::At(v.y, l), lanes::At(v.z, l));
 }
 
-template <class T>
-OPENKRASH_LANE_INLINE void GatherPose(const Model& m, const BodyStates& y, const Workspace& ws,
-                                      int l, int b, bk::PoseInput<T>& in) {
+// Per lane: pointers to the data of the lane's beam ends (mass a = end i).
+template <int W>
+struct EndPointers {
+  const double *R_a[W], *R_b[W], *p_a[W], *p_b[W], *v_a[W], *v_b[W], *w_a[W], *w_b[W],
+      *q_a[W], *q_b[W];
+};
+
+template <int W>
+OPENKRASH_LANE_INLINE void PointEnds(const Model& m, const BodyStates& y, const Workspace& ws,
+                                     int l, int b, EndPointers<W>& e) {
   const int ma = m.beam_mass_i[b], mb = m.beam_mass_j[b];
-  Put(in.R_a, l, ws.R_WB[ma]);
-  Put(in.R_b, l, ws.R_WB[mb]);
-  Put(in.p_a, l, y.p_W[ma]);
-  Put(in.p_b, l, y.p_W[mb]);
-  Put(in.v_a, l, y.v_W[ma]);
-  Put(in.v_b, l, y.v_W[mb]);
-  Put(in.w_a, l, ws.w_W[ma]);
-  Put(in.w_b, l, ws.w_W[mb]);
-  Put(in.q_a, l, y.q_WB[ma]);
-  Put(in.q_b, l, y.q_WB[mb]);
-  Put(in.r_iB, l, m.beam_r_i[b]);
-  Put(in.r_jB, l, m.beam_r_j[b]);
-  Put(in.q_iE0, l, m.beam_q_iE0[b]);
-  Put(in.q_jE0, l, m.beam_q_jE0[b]);
-  lanes::At(in.L0, l) = m.beam_L0[b];
+  e.R_a[l] = ws.R_WB[ma].data(), e.R_b[l] = ws.R_WB[mb].data();  // column-major
+  e.p_a[l] = y.p_W[ma].data(), e.p_b[l] = y.p_W[mb].data();
+  e.v_a[l] = y.v_W[ma].data(), e.v_b[l] = y.v_W[mb].data();
+  e.w_a[l] = ws.w_W[ma].data(), e.w_b[l] = ws.w_W[mb].data();
+  e.q_a[l] = y.q_WB[ma].coeffs().data(), e.q_b[l] = y.q_WB[mb].coeffs().data();  // x y z w
+}
+
+template <class T, int W>
+OPENKRASH_LANE_INLINE void GatherEnds(const LaneIO<T>& io, const EndPointers<W>& e,
+                                      bk::PoseInput<T>& in) {
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) {
+      in.R_a.m[3 * r + k] = io.Gather(e.R_a, 3 * k + r);
+      in.R_b.m[3 * r + k] = io.Gather(e.R_b, 3 * k + r);
+    }
+  auto v3 = [&](const double* const* p) { return bk::V3<T>{io.Gather(p, 0), io.Gather(p, 1), io.Gather(p, 2)}; };
+  auto q4 = [&](const double* const* p) {
+    return bk::Q4<T>{io.Gather(p, 3), io.Gather(p, 0), io.Gather(p, 1), io.Gather(p, 2)};
+  };
+  in.p_a = v3(e.p_a), in.p_b = v3(e.p_b);
+  in.v_a = v3(e.v_a), in.v_b = v3(e.v_b);
+  in.w_a = v3(e.w_a), in.w_b = v3(e.w_b);
+  in.q_a = q4(e.q_a), in.q_b = q4(e.q_b);
+}
+
+// The beam's own constants from its block.
+template <class T>
+OPENKRASH_LANE_INLINE void BlockConstants(const LaneIO<T>& io, const Model::BeamBlock& blk,
+                                          bk::PoseInput<T>& in, bk::LinearInput<T>& li) {
+  const auto& c = blk.c;
+  auto v3 = [&](int f) { return bk::V3<T>{io.Block(c[f]), io.Block(c[f + 1]), io.Block(c[f + 2])}; };
+  auto q4 = [&](int f) {
+    return bk::Q4<T>{io.Block(c[f]), io.Block(c[f + 1]), io.Block(c[f + 2]), io.Block(c[f + 3])};
+  };
+  in.r_iB = v3(kBlockRi), in.r_jB = v3(kBlockRj);
+  in.q_iE0 = q4(kBlockQi), in.q_jE0 = q4(kBlockQj);
+  in.L0 = io.Block(c[kBlockL0]);
+  li.ka = io.Block(c[kBlockKa]);
+  li.kt = io.Block(c[kBlockKt]);
+  for (int k = 0; k < 3; ++k) li.ky[k] = io.Block(c[kBlockKy + k]), li.kz[k] = io.Block(c[kBlockKz + k]);
+  for (int k = 0; k < 4; ++k) li.cd[k] = io.Block(c[kBlockCd + k]);
 }
 
 // Node loads into the mass totals.
@@ -210,34 +269,35 @@ inline void AddNodeLoads(const Model& m, int b, const Vec3& F_j, const Vec3& M_a
   ws.torque_W[ma] += M_a;
 }
 
-// Up to four linear beams through the kernel (lanes past n repeat the last
-// beam and are dropped).
+// The lanes [first, first + count) of a block of linear beams through the
+// kernel: all four at once as D4, or one (count = 1) as double.
 template <class T>
-OPENKRASH_LANE_INLINE void LinearBlock(const Model& m, const BodyStates& y,
+OPENKRASH_LANE_INLINE void LinearBlock(const Model& m, const Model::BeamBlock& blk, int first,
+                                       int count, const BodyStates& y,
                                        const std::vector<BeamState>& base, double dt,
-                                       std::vector<BeamState>& next, Workspace& ws, bool commit,
-                                       const int* beams, int n) {
+                                       std::vector<BeamState>& next, Workspace& ws, bool commit) {
   constexpr int W = lanes::Width<T>::value;
+  LaneIO<T> io;
+  if constexpr (W == 1) io.l = first;
+  EndPointers<W> ends;
+  const double *q0[W], *g0[W];
+  for (int l = 0; l < W; ++l) {
+    const int b = blk.beam[first + l];
+    PointEnds(m, y, ws, l, b, ends);
+    q0[l] = base[b].q.data();
+    g0[l] = base[b].g.data();
+  }
   bk::PoseInput<T> in;
   bk::LinearInput<T> li;
-  for (int l = 0; l < W; ++l) {
-    const int b = beams[l < n ? l : n - 1];
-    GatherPose(m, y, ws, l, b, in);
-    lanes::At(li.ka, l) = m.beam_ka[b];
-    lanes::At(li.kt, l) = m.beam_kt[b];
-    const auto ky = CondensedBlock(m.beam_kby[b], m.beam_ends[b]);
-    const auto kz = CondensedBlock(m.beam_kbz[b], m.beam_ends[b]);
-    for (int k = 0; k < 3; ++k) lanes::At(li.ky[k], l) = ky[k], lanes::At(li.kz[k], l) = kz[k];
-    for (int k = 0; k < 4; ++k) lanes::At(li.cd[k], l) = m.beam_cdamp[b][k];
-    const BeamState& s0 = base[b];
-    for (int k = 0; k < kBeamQ; ++k) lanes::At(li.q0[k], l) = s0.q[k], lanes::At(li.g0[k], l) = s0.g[k];
-  }
+  GatherEnds(io, ends, in);
+  BlockConstants(io, blk, in, li);
+  for (int k = 0; k < kBeamQ; ++k) li.q0[k] = io.Gather(q0, k), li.g0[k] = io.Gather(g0, k);
   bk::Pose<T> p;
   bk::BeamPoseT(in, p);
   bk::LinearLoads<T> out;
   bk::LinearLoadsT(p, li, out);
-  for (int l = 0; l < n; ++l) {
-    const int b = beams[l];
+  for (int l = 0; l < count; ++l) {
+    const int b = blk.beam[first + l];
     AddNodeLoads(m, b, Get(out.F_j, l), Get(out.M_a, l), Get(out.M_b, l), ws);
     // A trial evaluation's histories are thrown away (the integrator
     // evaluates again at the state it commits), so only a committing one
@@ -261,15 +321,30 @@ OPENKRASH_LANE_INLINE void LinearBlock(const Model& m, const BodyStates& y,
 }
 
 // One nonlinear beam (KR hysteresis, hinges, rupture): scalar.
-void NonlinearBeam(const Model& m, int b, const BodyStates& y, const BeamState& s0, BeamState& s1,
-                   double dt, Workspace& ws) {
+void NonlinearBeam(const Model& m, int b, const BodyStates& y, const Histories& base,
+                   Histories& next, double dt, Workspace& ws) {
+  const BeamState& s0 = base.beams[b];
+  BeamState& s1 = next.beams[b];
+  const int slot = m.beam_nl_slot[b];
+  const BeamNonlinearState& n0 = base.beams_nl[slot];
+  BeamNonlinearState& n1 = next.beams_nl[slot];
   s1 = s0;
+  n1 = n0;
   if (s0.ruptured) {
     ws.beam_g_total[b] = BeamVec{};
     return;
   }
   bk::PoseInput<double> in;
-  GatherPose(m, y, ws, 0, b, in);
+  EndPointers<1> ends;
+  PointEnds(m, y, ws, 0, b, ends);
+  GatherEnds(LaneIO<double>{}, ends, in);
+  in.r_iB = {m.beam_r_i[b].x(), m.beam_r_i[b].y(), m.beam_r_i[b].z()};
+  in.r_jB = {m.beam_r_j[b].x(), m.beam_r_j[b].y(), m.beam_r_j[b].z()};
+  const Quat& qi0 = m.beam_q_iE0[b];
+  const Quat& qj0 = m.beam_q_jE0[b];
+  in.q_iE0 = {qi0.w(), qi0.x(), qi0.y(), qi0.z()};
+  in.q_jE0 = {qj0.w(), qj0.x(), qj0.y(), qj0.z()};
+  in.L0 = m.beam_L0[b];
   bk::Pose<double> p;
   bk::BeamPoseT(in, p);
   BeamVec q, qd, dq;
@@ -278,7 +353,7 @@ void NonlinearBeam(const Model& m, int b, const BodyStates& y, const BeamState& 
   BeamVec g = s0.g;
   std::array<double, 2> kr_block{1.0, 1.0};
   std::array<double, 3> ky, kz;
-  NonlinearUpdate(m, b, s0, s1, q, dq, L, g, kr_block, ky, kz, ws);
+  NonlinearUpdate(m, b, s0.q, n0, n1, q, dq, L, g, kr_block, ky, kz, ws);
   // Rupture: deflection limits and load interaction curves.
   if (CheckRupture(m, b, q, g, L, s1)) {
     s1.ruptured_at = ws.time;
@@ -324,39 +399,33 @@ void NonlinearBeam(const Model& m, int b, const BodyStates& y, const BeamState& 
   AddNodeLoads(m, b, Get(out.F_j, 0), Get(out.M_a, 0), Get(out.M_b, 0), ws);
 }
 
-// All beams in model order: linear ones gathered into blocks of the lane
-// width, nonlinear ones one by one as they come. The order of the load
-// sums is fixed by the model, so results do not depend on the CPU.
+// All beams: the linear ones block by block, then the nonlinear ones, each
+// in model order. The order of the load sums is fixed by the model, so
+// results do not depend on the CPU or on how the blocks are run.
 template <class T>
 OPENKRASH_LANE_INLINE void BeamPass(const Model& m, const BodyStates& y,
-                                    const std::vector<BeamState>& base, double dt,
-                                    std::vector<BeamState>& next, Workspace& ws, bool commit) {
-  constexpr int W = lanes::Width<T>::value;
-  int block[W];
-  int n = 0;
-  for (int b = 0; b < m.nbeam; ++b) {
-    if (m.beam_nonlinear[b]) {
-      NonlinearBeam(m, b, y, base[b], next[b], dt, ws);
-      continue;
-    }
-    block[n++] = b;
-    if (n == W) {
-      LinearBlock<T>(m, y, base, dt, next, ws, commit, block, n);
-      n = 0;
+                                    const Histories& h0, double dt, Histories& h1, Workspace& ws,
+                                    bool commit) {
+  const std::vector<BeamState>& base = h0.beams;
+  std::vector<BeamState>& next = h1.beams;
+  for (const Model::BeamBlock& blk : m.beam_blocks) {
+    if constexpr (lanes::Width<T>::value == 1) {
+      for (int l = 0; l < blk.n; ++l) LinearBlock<T>(m, blk, l, 1, y, base, dt, next, ws, commit);
+    } else {
+      LinearBlock<T>(m, blk, 0, blk.n, y, base, dt, next, ws, commit);
     }
   }
-  if (n > 0) LinearBlock<T>(m, y, base, dt, next, ws, commit, block, n);
+  for (int b : m.beam_nonlinear_ids) NonlinearBeam(m, b, y, h0, h1, dt, ws);
 }
 
 __attribute__((target("avx2"))) void BeamPassAvx2(const Model& m, const BodyStates& y,
-                                                  const std::vector<BeamState>& base, double dt,
-                                                  std::vector<BeamState>& next, Workspace& ws,
-                                                  bool commit) {
+                                                  const Histories& base, double dt,
+                                                  Histories& next, Workspace& ws, bool commit) {
   BeamPass<lanes::D4>(m, y, base, dt, next, ws, commit);
 }
 
-void BeamPassSse2(const Model& m, const BodyStates& y, const std::vector<BeamState>& base,
-                  double dt, std::vector<BeamState>& next, Workspace& ws, bool commit) {
+void BeamPassSse2(const Model& m, const BodyStates& y, const Histories& base, double dt,
+                  Histories& next, Workspace& ws, bool commit) {
   BeamPass<lanes::D4>(m, y, base, dt, next, ws, commit);
 }
 
@@ -406,9 +475,8 @@ double BeamLinearEnergy(const Model& m, int b, const BeamVec& q) {
   return e;
 }
 
-void ComputeBeamForces(const Model& m, const BodyStates& y,
-                       const std::vector<BeamState>& base, double dt,
-                       std::vector<BeamState>& next, Workspace& ws, Evaluation eval,
+void ComputeBeamForces(const Model& m, const BodyStates& y, const Histories& base, double dt,
+                       Histories& next, Workspace& ws, Evaluation eval,
                        BeamBatching batching) {
   // Four beams per AVX register where the CPU has AVX2, two SSE2 halves
   // otherwise; the same numbers either way (lanes.h).
@@ -419,6 +487,43 @@ void ComputeBeamForces(const Model& m, const BodyStates& y,
     case BeamBatching::kAvx2: BeamPassAvx2(m, y, base, dt, next, ws, commit); break;
     case BeamBatching::kSse2: BeamPassSse2(m, y, base, dt, next, ws, commit); break;
     default: BeamPass<double>(m, y, base, dt, next, ws, commit); break;
+  }
+}
+
+void PackBeamBlocks(Model& m) {
+  m.beam_blocks.clear();
+  m.beam_nonlinear_ids.clear();
+  m.beam_nl_slot.assign(m.nbeam, -1);
+  std::vector<int> linear;
+  for (int b = 0; b < m.nbeam; ++b) {
+    if (!m.beam_nonlinear[b]) {
+      linear.push_back(b);
+      continue;
+    }
+    m.beam_nl_slot[b] = static_cast<int>(m.beam_nonlinear_ids.size());
+    m.beam_nonlinear_ids.push_back(b);
+  }
+  for (size_t first = 0; first < linear.size(); first += 4) {
+    Model::BeamBlock blk;
+    blk.n = static_cast<int>(std::min<size_t>(4, linear.size() - first));
+    for (int l = 0; l < 4; ++l) {
+      const int b = linear[first + std::min(l, blk.n - 1)];
+      blk.beam[l] = b;
+      auto& c = blk.c;
+      for (int k = 0; k < 3; ++k) c[kBlockRi + k][l] = m.beam_r_i[b][k], c[kBlockRj + k][l] = m.beam_r_j[b][k];
+      const Quat& qi = m.beam_q_iE0[b];
+      const Quat& qj = m.beam_q_jE0[b];
+      c[kBlockQi][l] = qi.w(), c[kBlockQi + 1][l] = qi.x(), c[kBlockQi + 2][l] = qi.y(), c[kBlockQi + 3][l] = qi.z();
+      c[kBlockQj][l] = qj.w(), c[kBlockQj + 1][l] = qj.x(), c[kBlockQj + 2][l] = qj.y(), c[kBlockQj + 3][l] = qj.z();
+      c[kBlockL0][l] = m.beam_L0[b];
+      c[kBlockKa][l] = m.beam_ka[b];
+      c[kBlockKt][l] = m.beam_kt[b];
+      const auto ky = CondensedBlock(m.beam_kby[b], m.beam_ends[b]);
+      const auto kz = CondensedBlock(m.beam_kbz[b], m.beam_ends[b]);
+      for (int k = 0; k < 3; ++k) c[kBlockKy + k][l] = ky[k], c[kBlockKz + k][l] = kz[k];
+      for (int k = 0; k < 4; ++k) c[kBlockCd + k][l] = m.beam_cdamp[b][k];
+    }
+    m.beam_blocks.push_back(blk);
   }
 }
 

@@ -59,7 +59,7 @@ enum RuptureCause : int {
 const char* DirectionName(int d);  // "x", "y", "z", "rx", "ry", "rz"
 
 // Beam loads for all beams at kinematics y. Reads the committed histories
-// `base`, writes the advanced histories to `next` (same size), adds the
+// `base` (beams, beams_nl), writes the advanced ones to `next` (same sizes), adds the
 // node loads to ws.force_W / ws.torque_W. ws.R_WB and ws.w_W must be set.
 // A trial evaluation leaves linear beams' histories in `next`, their
 // energies and ws's per-beam outputs unwritten (see Evaluation).
@@ -69,12 +69,14 @@ const char* DirectionName(int d);  // "x", "y", "z", "rx", "ry", "rz"
 // SSE2). Every choice gives the same numbers for a model of linear beams;
 // tests use the others to show it.
 enum class BeamBatching { kAuto, kOneByOne, kSse2, kAvx2 };
-void ComputeBeamForces(const Model& model, const BodyStates& y,
-                       const std::vector<BeamState>& base, double dt,
-                       std::vector<BeamState>& next, Workspace& ws,
+void ComputeBeamForces(const Model& model, const BodyStates& y, const Histories& base,
+                       double dt, Histories& next, Workspace& ws,
                        Evaluation eval = Evaluation::kCommit,
                        BeamBatching batching = BeamBatching::kAuto);
 bool CpuHasAvx2();
+
+// Fills model.beam_blocks and beam_nonlinear_ids from the compiled beams.
+void PackBeamBlocks(Model& model);
 
 // Axial σ = N/A, the largest outer-fibre σ at end i and at end j (axial
 // plus both bendings at the extreme fibres cy, cz) and the larger fibre

@@ -45,6 +45,7 @@ class Compiler {
     if (d_.empty()) ApplyInitialConditions();
     CompileAuxiliary(spec_, m_, d_);
     if (!d_.empty()) throw InputError(spec_.file, d_);
+    PackBeamBlocks(m_);
     EstimateStableStep(m_);
     if (m_.dt > m_.dt_stable) {
       m_.warnings.push_back("run.dt = " + Num(m_.dt) + " s exceeds the stable estimate " +

@@ -37,7 +37,7 @@ void ComputeAccelerations(const Model& m, double t, const BodyStates& y,
     ws.torque_W[i].setZero();
   }
 
-  ComputeBeamForces(m, y, base.beams, dt, next.beams, ws, eval);
+  ComputeBeamForces(m, y, base, dt, next, ws, eval);
   ComputeSpringForces(m, t, y, base.springs, dt, next.springs, ws);
 
   // Power into the structure from outside: lift, prescribed loads, and the

@@ -115,6 +115,18 @@ struct Model {
   };
   std::vector<std::vector<Lic>> beam_lic;
   std::vector<bool> beam_nonlinear;  // any curve, hinge or rupture rule
+  // The linear beams in blocks of four for the batched kernel
+  // (beam_kernel.h), in model order, with the constants the kernel needs
+  // laid out lane by lane ([field][lane], field order kBlock* in beam.cc);
+  // a last partial block repeats its last beam. Set by PackBeamBlocks().
+  struct BeamBlock {
+    std::array<int, 4> beam{};
+    int n = 0;
+    std::array<std::array<double, 4>, 27> c{};
+  };
+  std::vector<BeamBlock> beam_blocks;
+  std::vector<int> beam_nonlinear_ids;  // in model order
+  std::vector<int> beam_nl_slot;        // per beam: index in beam_nonlinear_ids, or -1
 
   // --- curves shared by beams and springs (curve.h) ---
   std::vector<std::string> curve_id;

@@ -48,6 +48,7 @@ State MakeInitialState(const Model& m) {
   }
   s.y_prev = s.y;
   s.h.beams.assign(m.nbeam, BeamState{});
+  s.h.beams_nl.assign(m.beam_nonlinear_ids.size(), BeamNonlinearState{});
   s.h.springs.assign(m.nspring, SpringState{});
   return s;
 }
@@ -61,6 +62,7 @@ Workspace MakeWorkspace(const Model& m) {
   ws.force_W.assign(m.nmass, Vec3::Zero());
   ws.torque_W.assign(m.nmass, Vec3::Zero());
   ws.h_trial.beams.assign(m.nbeam, BeamState{});
+  ws.h_trial.beams_nl.assign(m.beam_nonlinear_ids.size(), BeamNonlinearState{});
   ws.h_trial.springs.assign(m.nspring, SpringState{});
   ws.beam_g_total.assign(m.nbeam, BeamVec{});
   ws.beam_deflection.assign(m.nbeam, {});

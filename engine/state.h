@@ -49,10 +49,15 @@ struct BeamState {
   bool ruptured = false;
   double ruptured_at = -1;
   int rupture_cause = 0;      // RuptureCause (beam.h)
-  // Nonlinear history (beam.h): Figure-6 state per KRASH direction
-  // x, y, z, θx, θy, θz; the governing direction of each coupled pair
-  // (z, θy) and (y, θz), -1 until one goes nonlinear; plastic hinges
-  // [end i/j][about y/z].
+};
+
+// The rest of a nonlinear beam's history (beam.h), kept apart so that the
+// per-step state of linear beams stays small (200 bytes instead of 800:
+// large models then stay in cache). Figure-6 state per KRASH direction
+// x, y, z, θx, θy, θz; the governing direction of each coupled pair
+// (z, θy) and (y, θz), -1 until one goes nonlinear; plastic hinges
+// [end i/j][about y/z].
+struct BeamNonlinearState {
   HystState hyst[6]{};
   int governor[2] = {-1, -1};
   bool hinge[2][2] = {{false, false}, {false, false}};
@@ -78,6 +83,7 @@ struct SpringState {
 // Everything that carries history from step to step, advanced together.
 struct Histories {
   std::vector<BeamState> beams;
+  std::vector<BeamNonlinearState> beams_nl;  // per Model::beam_nonlinear_ids
   std::vector<SpringState> springs;
 };
 

@@ -50,18 +50,18 @@ ModelSpec Frame() {
 
 struct Eval {
   Workspace ws;
-  std::vector<BeamState> next;
+  Histories h;
 };
 
 Eval Run(const Model& m, const State& st, BeamBatching batching, Evaluation ev) {
-  Eval e{MakeWorkspace(m), st.h.beams};
+  Eval e{MakeWorkspace(m), st.h};
   for (int i = 0; i < m.nmass; ++i) {
     e.ws.R_WB[i] = st.y.q_WB[i].toRotationMatrix();
     e.ws.w_W[i] = e.ws.R_WB[i] * st.y.w_B[i];
     e.ws.force_W[i].setZero();
     e.ws.torque_W[i].setZero();
   }
-  ComputeBeamForces(m, st.y, st.h.beams, 1e-5, e.next, e.ws, ev, batching);
+  ComputeBeamForces(m, st.y, st.h, 1e-5, e.h, e.ws, ev, batching);
   return e;
 }
 
@@ -76,11 +76,11 @@ void RequireSame(const Model& m, const Eval& a, const Eval& b) {
   }
   for (int k = 0; k < m.nbeam; ++k) {
     INFO("beam " << k);
-    CHECK(Same(a.next[k].q, b.next[k].q));
-    CHECK(Same(a.next[k].g, b.next[k].g));
-    CHECK(Same(a.next[k].g_damp, b.next[k].g_damp));
-    CHECK(a.next[k].strain_work == b.next[k].strain_work);
-    CHECK(a.next[k].damping_work == b.next[k].damping_work);
+    CHECK(Same(a.h.beams[k].q, b.h.beams[k].q));
+    CHECK(Same(a.h.beams[k].g, b.h.beams[k].g));
+    CHECK(Same(a.h.beams[k].g_damp, b.h.beams[k].g_damp));
+    CHECK(a.h.beams[k].strain_work == b.h.beams[k].strain_work);
+    CHECK(a.h.beams[k].damping_work == b.h.beams[k].damping_work);
     CHECK(Same(a.ws.beam_g_total[k], b.ws.beam_g_total[k]));
     CHECK(a.ws.beam_length[k] == b.ws.beam_length[k]);
   }

@@ -34,10 +34,11 @@ struct Rig {
       ws.force_W[i].setZero();
       ws.torque_W[i].setZero();
     }
-    ComputeBeamForces(m, st.y, st.h.beams, 1e-4, ws.h_trial.beams, ws);
-    std::swap(st.h.beams, ws.h_trial.beams);
+    ComputeBeamForces(m, st.y, st.h, 1e-4, ws.h_trial, ws);
+    std::swap(st.h, ws.h_trial);
   }
   const BeamState& beam(int b = 0) const { return st.h.beams[b]; }
+  const BeamNonlinearState& nl(int b = 0) const { return st.h.beams_nl[m.beam_nl_slot[b]]; }
 };
 
 ModelSpec OneBeam(const std::string& curve_type, std::map<std::string, double> params,
@@ -129,14 +130,14 @@ TEST_CASE("the first direction of a coupled pair to go nonlinear governs both", 
   for (int i = 1; i <= 400; ++i) {
     r.Place(Vec3(1, 0, 0.02 * i / 400), Quat::Identity());
     const BeamState& b = r.beam();
-    if (F_yield == 0 && b.governor[0] >= 0) F_yield = (b.g[2] + b.g[5]) / 1.0;
+    if (F_yield == 0 && r.nl().governor[0] >= 0) F_yield = (b.g[2] + b.g[5]) / 1.0;
   }
   const BeamState& b = r.beam();
-  CHECK(b.governor[0] == 2);                     // z governs the (z, θy) pair
-  CHECK(b.governor[1] == -1);                    // (y, θz) untouched
+  CHECK(r.nl().governor[0] == 2);                     // z governs the (z, θy) pair
+  CHECK(r.nl().governor[1] == -1);                    // (y, θz) untouched
   CHECK(r.ws.beam_kr[0][4] == r.ws.beam_kr[0][2]);
   CHECK(r.ws.beam_kr[0][2] < 1e-9);              // on the plateau: KR = 0
-  CHECK_FALSE(HystIsNonlinear(b.hyst[4]));       // θy's own curve never yielded
+  CHECK_FALSE(HystIsNonlinear(r.nl().hyst[4]));       // θy's own curve never yielded
   // KR = 0 scales the whole block: the lateral load holds its yield value
   // (4 Fy here: a guided beam is 4x stiffer than the cantilever the curve's
   // elastic slope describes, which is how KRASH reads KR).
@@ -166,13 +167,13 @@ TEST_CASE("a plastic hinge holds its moment and unloads elastically", "[nonlinea
     rot(last);
   }
   const BeamState& b = r.beam();
-  CHECK(b.hinge[0][0]);
+  CHECK(r.nl().hinge[0][0]);
   CHECK(std::abs(b.g[2]) == Approx(Mh).epsilon(1e-12));
   // Unload a little: the hinge fixes again and the root moment falls along
   // the fixed-fixed elastic line, 2EI/L per radian.
   const double m_before = b.g[2];
   rot(last - 0.2 * th_h);
-  CHECK_FALSE(r.beam().hinge[0][0]);
+  CHECK_FALSE(r.nl().hinge[0][0]);
   CHECK(std::abs(r.beam().g[2]) == Approx(std::abs(m_before) - 2 * EI * 0.2 * th_h).epsilon(1e-6));
   CHECK(r.beam().strain_work > 0);
 }
