@@ -169,7 +169,7 @@ void Monitors::Init(const Model& m, const State& s) {
   cg_peak_t = 0;
 
   peak_beam_force.assign(m.nbeam, 0.0);
-  peak_beam_moment.assign(m.nbeam, 0.0);
+  peak_beam_moment2.assign(m.nbeam, 0.0);
   peak_spring_force.assign(m.nspring, 0.0);
   energy0 = ComputeEnergy(m, s);
   energy_last = energy0;
@@ -238,9 +238,10 @@ void Monitors::Update(const Model& m, const State& s, const Workspace& ws) {
   for (int b = 0; b < m.nbeam; ++b) {
     const BeamVec& g = ws.beam_g_total[b];
     peak_beam_force[b] = std::max(peak_beam_force[b], std::abs(g[0]));
-    const double mj = std::sqrt(g[5] * g[5] + g[6] * g[6]);
-    const double mi = std::sqrt(g[2] * g[2] + g[3] * g[3]);
-    peak_beam_moment[b] = std::max(peak_beam_moment[b], std::max(mi, mj));
+    // Squared here, rooted in the summary: one sqrt per beam per run.
+    const double mj2 = g[5] * g[5] + g[6] * g[6];
+    const double mi2 = g[2] * g[2] + g[3] * g[3];
+    peak_beam_moment2[b] = std::max(peak_beam_moment2[b], std::max(mi2, mj2));
   }
   for (int k = 0; k < m.nspring; ++k)
     peak_spring_force[k] = std::max(peak_spring_force[k], std::abs(s.h.springs[k].force));
@@ -453,7 +454,7 @@ void Monitors::Finish(const Model& m, const State& s, RunSummary* out) {
 
   for (int b = 0; b < m.nbeam; ++b) {
     add("beams/" + m.beam_id[b] + "/peak_axial", peak_beam_force[b], u.force);
-    add("beams/" + m.beam_id[b] + "/peak_moment", peak_beam_moment[b], u.moment);
+    add("beams/" + m.beam_id[b] + "/peak_moment", std::sqrt(peak_beam_moment2[b]), u.moment);
   }
   for (int k = 0; k < m.nspring; ++k) {
     const SpringState& sp = s.h.springs[k];

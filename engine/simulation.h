@@ -119,7 +119,8 @@ class Monitors {
   double cg_peak_g = 0, cg_peak_t = 0;  // |cg_force| / (M g)
 
   // --- peaks of beams and springs ---
-  std::vector<double> peak_beam_force, peak_beam_moment;
+  std::vector<double> peak_beam_force;
+  std::vector<double> peak_beam_moment2;  // largest squared end bending moment
   std::vector<double> peak_spring_force;
 
   double energy_initial_ke = 0;
