@@ -33,6 +33,9 @@ file(GLOB ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/*.cc)
 add_library(openkrash_engine STATIC ${ENGINE_SOURCES})
 target_include_directories(openkrash_engine PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(openkrash_engine PUBLIC Eigen3::Eigen)
+# The engine never reads errno after a math call; without the errno path a
+# sqrt is one instruction and the beam kernel's sqrt lanes vectorise.
+target_compile_options(openkrash_engine PRIVATE -fno-math-errno)
 
 # --- scheduler: model/sweep files, HDF5 results, TBB pool, aggregation ---
 file(GLOB SCHED_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scheduler/*.cc)
