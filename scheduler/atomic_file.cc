@@ -136,6 +136,26 @@ void AtomicOutput::Abandon() {
   RemoveIfPresent(temp_path_);
 }
 
+namespace {
+
+// Creates or truncates `path` and writes `size` bytes to it, then fsyncs.
+void WriteAllAndSync(const std::string& path, const void* data, size_t size) {
+  Fd fd(OpenRetry(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644));
+  if (fd.get() < 0) ThrowErrno(errno, "create '" + path + "'");
+  const char* p = static_cast<const char*>(data);
+  size_t done = 0;
+  while (done < size) {
+    ssize_t n = ::write(fd.get(), p + done, size - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) ThrowErrno(errno, "write '" + path + "'");
+    done += static_cast<size_t>(n);
+  }
+  FsyncFd(fd.get(), "fsync '" + path + "'", false);
+  if (fd.Close() != 0) ThrowErrno(errno, "close '" + path + "'");
+}
+
+}  // namespace
+
 void AtomicOutput::Commit() {
   if (!active_) {
     throw std::system_error(
@@ -143,6 +163,20 @@ void AtomicOutput::Commit() {
         "commit '" + final_path_ + "': already committed or abandoned");
   }
   SyncFile(temp_path_);
+  RenameIntoPlace();
+}
+
+void AtomicOutput::CommitBytes(const void* data, size_t size) {
+  if (!active_) {
+    throw std::system_error(
+        std::make_error_code(std::errc::invalid_argument),
+        "commit '" + final_path_ + "': already committed or abandoned");
+  }
+  WriteAllAndSync(temp_path_, data, size);
+  RenameIntoPlace();
+}
+
+void AtomicOutput::RenameIntoPlace() {
   if (::rename(temp_path_.c_str(), final_path_.c_str()) != 0) {
     ThrowErrno(errno, "rename '" + temp_path_ + "' -> '" + final_path_ + "'");
   }
@@ -155,21 +189,7 @@ bool WriteTextAtomically(const std::string& path, std::string_view text) {
   std::string current;
   if (ReadAll(path, current) && current == text) return false;
   AtomicOutput out(path);
-  {
-    Fd fd(OpenRetry(out.temp_path().c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                    0644));
-    if (fd.get() < 0) ThrowErrno(errno, "create '" + out.temp_path() + "'");
-    size_t done = 0;
-    while (done < text.size()) {
-      ssize_t n = ::write(fd.get(), text.data() + done, text.size() - done);
-      if (n < 0 && errno == EINTR) continue;
-      if (n < 0) ThrowErrno(errno, "write '" + out.temp_path() + "'");
-      done += static_cast<size_t>(n);
-    }
-    FsyncFd(fd.get(), "fsync '" + out.temp_path() + "'", false);
-    if (fd.Close() != 0) ThrowErrno(errno, "close '" + out.temp_path() + "'");
-  }
-  out.Commit();
+  out.CommitBytes(text.data(), text.size());
   return true;
 }
 

@@ -14,6 +14,7 @@
 #ifndef OPENKRASH_SCHEDULER_ATOMIC_FILE_H_
 #define OPENKRASH_SCHEDULER_ATOMIC_FILE_H_
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 
@@ -24,6 +25,7 @@ namespace openkrash::h5 {
 //   { File f = File::Create(out.temp_path()); ...; f.Close(); }
 //   out.Commit();
 // The writer must be closed before Commit(); Commit() does not know about it.
+// A file built in memory goes to disk with CommitBytes(image) instead.
 class AtomicOutput {
  public:
   explicit AtomicOutput(std::string final_path);
@@ -37,6 +39,9 @@ class AtomicOutput {
   // fsync(temp), rename(temp, final), fsync(directory). Throws if the
   // temporary is missing or any step fails; a second call throws.
   void Commit();
+  // Writes `size` bytes to the temporary (created or truncated), then
+  // commits it like Commit(). Plain POSIX writes: no library lock is held.
+  void CommitBytes(const void* data, size_t size);
   // Removes the temporary now (idempotent); Commit() is then impossible.
   void Abandon();
 
@@ -45,6 +50,9 @@ class AtomicOutput {
   bool committed() const { return committed_; }
 
  private:
+  // rename(temp, final), fsync(directory); the temporary is durable.
+  void RenameIntoPlace();
+
   std::string final_path_;
   std::string temp_path_;
   bool committed_ = false;

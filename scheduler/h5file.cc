@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <bit>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <numeric>
 #include <set>
 #include <unordered_map>
@@ -33,15 +35,48 @@ struct AppendableState {
   bool dirty = false;        // `buffer` has rows the file does not have yet.
   hsize_t extent_rows = 0;   // The dataset's extent along axis 0.
   std::vector<double> buffer;
+  // `buffer` shuffled and deflated by Filter(), ready for H5Dwrite_chunk;
+  // empty when not filtered or stale (rows appended since).
+  std::vector<unsigned char> filtered;
+};
+
+// The buffer of an in-memory file, handed to HDF5's core driver through the
+// file image callbacks so that it can be taken, not freed, when the file
+// closes: the bytes are then exactly those H5Fclose leaves, as on disk.
+struct MemoryImage {
+  MemoryImage() = default;
+  MemoryImage(const MemoryImage&) = delete;
+  MemoryImage& operator=(const MemoryImage&) = delete;
+  ~MemoryImage() { std::free(bytes); }  // A buffer kept but never taken.
+  bool keep = false;       // Set by CloseToImage before H5Fclose.
+  char* bytes = nullptr;   // The buffer, once kept.
+  size_t allocated = 0;    // Its size (the file is this long or shorter).
 };
 
 struct FileState {
+  // An in-memory file's buffer (see MemoryImage); declared first, so that it
+  // outlives `file` and every handle below.
+  MemoryImage image;
   Handle file;
   std::string path;
   bool writable = false;
+  bool in_memory = false;  // Core driver without backing store (CreateInMemory).
   // Appendable datasets created through this file, by path, so Close() can
   // flush them and readers can see their buffered rows.
   std::unordered_map<std::string, std::weak_ptr<AppendableState>> appendables;
+  // Groups opened or created by writers, by normalized path: a dataset is
+  // created in its open parent by its last name, not by a walk from the
+  // root, and attributes on these groups need no open. Closed by Close(),
+  // dropped by Remove().
+  std::unordered_map<std::string, Handle> groups;
+  // Properties and types every writer call would otherwise build anew
+  // (three to six HDF5 calls each); made on first use.
+  Handle lcpl;          // UTF-8 link names
+  Handle acpl;          // UTF-8 attribute names
+  Handle vlen_string;   // variable-length UTF-8 string
+  Handle scalar_space;  // H5S_SCALAR
+  Handle no_chunk_cache_dapl;
+  std::vector<std::pair<std::vector<hsize_t>, Handle>> compressed_dcpls;  // by chunk shape
 };
 
 }  // namespace internal
@@ -210,47 +245,191 @@ hsize_t Product(const std::vector<hsize_t>& dims) {
                          std::multiplies<hsize_t>());
 }
 
-void WriteAttrRaw(hid_t obj, const std::string& name, hid_t file_type,
-                  hid_t mem_type, const std::vector<hsize_t>& dims,
-                  const void* data, const Where& where) {
-  const std::string what = "attribute \"" + name + "\"";
-  htri_t exists = H5Aexists(obj, name.c_str());
-  Check(exists, where, "cannot query " + what);
-  if (exists > 0) {
-    Check(H5Adelete(obj, name.c_str()), where, "cannot replace " + what);
+// --- Reused properties ------------------------------------------------------
+//
+// Each of these would cost three to six HDF5 calls (each taking the library's
+// global lock) if made per dataset or attribute; a File makes them once.
+
+hid_t Lcpl(FileState& s, const Where& where) {
+  if (!s.lcpl.valid()) {
+    Handle lcpl(CheckId(H5Pcreate(H5P_LINK_CREATE), where, "H5Pcreate"));
+    Check(H5Pset_char_encoding(lcpl.get(), H5T_CSET_UTF8), where,
+          "cannot set link encoding");
+    s.lcpl = std::move(lcpl);
   }
-  Handle space = SimpleSpace(dims, where);
-  Handle acpl(CheckId(H5Pcreate(H5P_ATTRIBUTE_CREATE), where, "H5Pcreate"));
-  Check(H5Pset_char_encoding(acpl.get(), H5T_CSET_UTF8), where,
-        "cannot set attribute name encoding");
-  Handle attr(CheckId(H5Acreate2(obj, name.c_str(), file_type, space.get(),
-                                 acpl.get(), H5P_DEFAULT),
-                      where, "cannot create " + what));
-  // An empty array attribute has nothing to write (and HDF5 refuses null).
-  if (Product(dims) == 0) return;
-  Check(H5Awrite(attr.get(), mem_type, data), where, "cannot write " + what);
+  return s.lcpl.get();
 }
 
-void WriteStringAttrs(hid_t obj, const std::string& name,
+hid_t Acpl(FileState& s, const Where& where) {
+  if (!s.acpl.valid()) {
+    Handle acpl(CheckId(H5Pcreate(H5P_ATTRIBUTE_CREATE), where, "H5Pcreate"));
+    Check(H5Pset_char_encoding(acpl.get(), H5T_CSET_UTF8), where,
+          "cannot set attribute name encoding");
+    s.acpl = std::move(acpl);
+  }
+  return s.acpl.get();
+}
+
+hid_t VlenString(FileState& s, const Where& where) {
+  if (!s.vlen_string.valid()) s.vlen_string = VlenStringType(where);
+  return s.vlen_string.get();
+}
+
+hid_t ScalarSpace(FileState& s, const Where& where) {
+  if (!s.scalar_space.valid()) s.scalar_space = SimpleSpace({}, where);
+  return s.scalar_space.get();
+}
+
+// Every chunk of an appendable series is written whole, once: a chunk cache
+// would only hold memory.
+hid_t NoChunkCacheDapl(FileState& s, const Where& where) {
+  if (!s.no_chunk_cache_dapl.valid()) {
+    Handle dapl(CheckId(H5Pcreate(H5P_DATASET_ACCESS), where, "H5Pcreate"));
+    Check(H5Pset_chunk_cache(dapl.get(), H5D_CHUNK_CACHE_NSLOTS_DEFAULT, 0,
+                             H5D_CHUNK_CACHE_W0_DEFAULT),
+          where, "cannot set chunk cache");
+    s.no_chunk_cache_dapl = std::move(dapl);
+  }
+  return s.no_chunk_cache_dapl.get();
+}
+
+hid_t CompressedDcpl(FileState& s, const std::vector<hsize_t>& chunk,
+                     const Where& where) {
+  for (const auto& [shape, dcpl] : s.compressed_dcpls) {
+    if (shape == chunk) return dcpl.get();
+  }
+  s.compressed_dcpls.emplace_back(chunk, CompressedDcpl(chunk, where));
+  return s.compressed_dcpls.back().second.get();
+}
+
+// Creates attribute `name` on `obj` and writes it. `replace`: an existing
+// attribute of that name is deleted first; false for objects just created,
+// which have none (saves a lookup).
+void WriteAttrRaw(FileState& s, hid_t obj, const std::string& name,
+                  hid_t file_type, hid_t mem_type,
+                  const std::vector<hsize_t>& dims, const void* data,
+                  bool replace, const Where& where) {
+  const auto what = [&] { return "attribute \"" + name + "\""; };
+  if (replace) {
+    htri_t exists = H5Aexists(obj, name.c_str());
+    if (exists < 0) Fail(where, "cannot query " + what());
+    if (exists > 0 && H5Adelete(obj, name.c_str()) < 0) {
+      Fail(where, "cannot replace " + what());
+    }
+  }
+  Handle owned_space;
+  hid_t space = ScalarSpace(s, where);
+  if (!dims.empty()) {
+    owned_space = SimpleSpace(dims, where);
+    space = owned_space.get();
+  }
+  hid_t id = H5Acreate2(obj, name.c_str(), file_type, space, Acpl(s, where),
+                        H5P_DEFAULT);
+  if (id < 0) Fail(where, "cannot create " + what());
+  Handle attr(id);
+  // An empty array attribute has nothing to write (and HDF5 refuses null).
+  if (Product(dims) == 0) return;
+  if (H5Awrite(attr.get(), mem_type, data) < 0) {
+    Fail(where, "cannot write " + what());
+  }
+}
+
+void WriteStringAttrs(FileState& s, hid_t obj, const std::string& name,
                       const std::vector<std::string>& values, bool scalar,
-                      const Where& where) {
-  Handle type = VlenStringType(where);
+                      bool replace, const Where& where) {
+  const hid_t type = VlenString(s, where);
   std::vector<const char*> ptrs;
   ptrs.reserve(values.size());
   for (const std::string& v : values) ptrs.push_back(v.c_str());
   std::vector<hsize_t> dims;
   if (!scalar) dims.push_back(values.size());
-  WriteAttrRaw(obj, name, type.get(), type.get(), dims, ptrs.data(), where);
+  WriteAttrRaw(s, obj, name, type, type, dims, ptrs.data(), replace, where);
 }
 
-void WriteUnitsAndDescription(hid_t obj, const std::string& units,
+void WriteStringAttr(FileState& s, hid_t obj, const std::string& name,
+                     std::string_view value, bool replace, const Where& where) {
+  const hid_t type = VlenString(s, where);
+  const std::string owned(value);
+  const char* ptr = owned.c_str();
+  WriteAttrRaw(s, obj, name, type, type, {}, &ptr, replace, where);
+}
+
+// The attributes of a dataset just created.
+void WriteUnitsAndDescription(FileState& s, hid_t obj, const std::string& units,
                               const std::string& description,
                               const Where& where) {
-  WriteStringAttrs(obj, "units", {units}, true, where);
+  WriteStringAttr(s, obj, "units", units, false, where);
   if (!description.empty()) {
-    WriteStringAttrs(obj, "description", {description}, true, where);
+    WriteStringAttr(s, obj, "description", description, false, where);
   }
 }
+
+// --- Groups held open by writers -------------------------------------------
+
+// "/a/b/c" -> {"/a/b", "c"}; "/a" -> {"/", "a"}.
+std::pair<std::string, std::string> SplitParent(const std::string& p) {
+  const size_t slash = p.find_last_of('/');
+  return {slash == 0 ? std::string("/") : p.substr(0, slash),
+          p.substr(slash + 1)};
+}
+
+// The open group at normalized path `p`, from the File's cache, else opened
+// or (with `create`) created level by level. Returns -1, with no error, if a
+// level is missing and `create` is false.
+hid_t CachedGroup(FileState& s, const std::string& p, bool create) {
+  if (auto it = s.groups.find(p); it != s.groups.end()) return it->second.get();
+  const Where where{s.path, p};
+  Handle group;
+  if (p == "/") {
+    group.reset(CheckId(H5Gopen2(s.file.get(), "/", H5P_DEFAULT), where,
+                        "cannot open group"));
+  } else {
+    const auto [parent_path, name] = SplitParent(p);
+    const hid_t parent = CachedGroup(s, parent_path, create);
+    if (parent < 0) return -1;
+    htri_t exists = H5Lexists(parent, name.c_str(), H5P_DEFAULT);
+    if (exists < 0) Fail(where, "cannot query link");
+    if (exists > 0) {
+      group.reset(CheckId(H5Oopen(parent, name.c_str(), H5P_DEFAULT), where,
+                          "cannot open object"));
+      if (H5Iget_type(group.get()) != H5I_GROUP) {
+        Fail(where, "exists and is not a group", false);
+      }
+    } else if (create) {
+      group.reset(CheckId(H5Gcreate2(parent, name.c_str(), Lcpl(s, where),
+                                     H5P_DEFAULT, H5P_DEFAULT),
+                          where, "cannot create group"));
+    } else {
+      return -1;
+    }
+  }
+  return s.groups.emplace(p, std::move(group)).first->second.get();
+}
+
+// An object to put attributes on: a group or dataset this File holds open,
+// else opened by path for the call.
+class AttrTarget {
+ public:
+  AttrTarget(FileState& s, const std::string& p) {
+    if (auto it = s.groups.find(p); it != s.groups.end()) {
+      id_ = it->second.get();
+      return;
+    }
+    if (auto it = s.appendables.find(p); it != s.appendables.end()) {
+      if (auto a = it->second.lock(); a && a->dataset.valid()) {
+        id_ = a->dataset.get();
+        return;
+      }
+    }
+    owned_ = OpenObject(s.file.get(), Where{s.path, p});
+    id_ = owned_.get();
+  }
+  hid_t id() const { return id_; }
+
+ private:
+  Handle owned_;
+  hid_t id_ = -1;
+};
 
 std::vector<hsize_t> SpaceDims(hid_t space, const Where& where) {
   int rank = H5Sget_simple_extent_ndims(space);
@@ -351,6 +530,15 @@ static_assert(sizeof(double) == 8 && std::numeric_limits<double>::is_iec559);
 
 constexpr size_t kElementBytes = 8;
 
+// A zlib deflate stream kept for a thread's lifetime.
+struct DeflateStream {
+  z_stream z{};
+  bool ready = false;
+  ~DeflateStream() {
+    if (ready) deflateEnd(&z);
+  }
+};
+
 // One filtered chunk, valid until the next FilterChunk on this thread.
 struct FilteredChunk {
   const void* data;
@@ -381,27 +569,38 @@ FilteredChunk FilterChunk(const void* src, size_t elements,
     std::memset(shuffled.data(), 0, nbytes);
     std::memcpy(shuffled.data(), in, elements * kElementBytes);
   }
-  uLongf compressed_bytes = compressBound(static_cast<uLong>(nbytes));
-  compressed.resize(compressed_bytes);
-  const int status =
-      compress2(compressed.data(), &compressed_bytes, shuffled.data(),
-                static_cast<uLong>(nbytes), static_cast<int>(kDeflateLevel));
-  if (status != Z_OK) {
+  // compress2() would allocate and clear ~256 KiB of deflate state per
+  // chunk (page faults included, for hundreds of small chunks per run); one
+  // stream per thread, reset per chunk, gives the same bytes (zlib:
+  // deflateReset is deflateEnd + deflateInit without the reallocation).
+  thread_local DeflateStream stream;
+  if (!stream.ready) {
+    const int init = deflateInit(&stream.z, static_cast<int>(kDeflateLevel));
+    if (init != Z_OK) {
+      Fail(where, "deflate init failed (zlib status " + std::to_string(init) + ")",
+           false);
+    }
+    stream.ready = true;
+  } else {
+    deflateReset(&stream.z);
+  }
+  compressed.resize(deflateBound(&stream.z, static_cast<uLong>(nbytes)));
+  stream.z.next_in = shuffled.data();
+  stream.z.avail_in = static_cast<uInt>(nbytes);
+  stream.z.next_out = compressed.data();
+  stream.z.avail_out = static_cast<uInt>(compressed.size());
+  const int status = deflate(&stream.z, Z_FINISH);
+  if (status != Z_STREAM_END) {
     Fail(where, "deflate failed (zlib status " + std::to_string(status) + ")",
          false);
   }
-  return {compressed.data(), static_cast<size_t>(compressed_bytes), 0};
+  return {compressed.data(), static_cast<size_t>(stream.z.total_out), 0};
 }
 
-// Writes rows [first_row, first_row + nrows) of a dataset whose chunks hold
-// `chunk_rows` whole rows of `row_elements` 8-byte values each, as one
-// filtered chunk; first_row is a multiple of chunk_rows and nrows <=
-// chunk_rows. The chunk must lie inside the dataset's extent.
-void WriteFilteredChunk(hid_t dataset, const void* rows, size_t nrows,
-                        hsize_t first_row, size_t chunk_rows,
-                        size_t row_elements, const Where& where) {
-  FilteredChunk c = FilterChunk(rows, nrows * row_elements,
-                                chunk_rows * row_elements, where);
+// Hands one filtered chunk of whole rows to HDF5: `first_row` is a multiple
+// of the dataset's chunk rows and the chunk lies inside its extent.
+void WriteChunkBytes(hid_t dataset, const FilteredChunk& c, hsize_t first_row,
+                     const Where& where) {
   // Offsets past axis 0 stay zero: chunks span whole rows.
   hsize_t offset[H5S_MAX_RANK] = {first_row};
   Check(H5Dwrite_chunk(dataset, H5P_DEFAULT, c.filter_mask, offset, c.bytes,
@@ -409,9 +608,9 @@ void WriteFilteredChunk(hid_t dataset, const void* rows, size_t nrows,
         where, "cannot write chunk");
 }
 
-// Writes rows of an appendable dataset starting at its current chunk, one
-// chunk at a time, growing the extent to cover them.
-void WriteAppendableChunk(AppendableState& s, const double* rows,
+// Writes `nrows` rows of an appendable dataset, filtered as `c`, as its
+// current chunk, growing the extent to cover them.
+void WriteAppendableChunk(AppendableState& s, const FilteredChunk& c,
                           size_t nrows) {
   const Where where{s.file_path, s.path};
   const hsize_t end = s.chunk_start + nrows;
@@ -421,14 +620,25 @@ void WriteAppendableChunk(AppendableState& s, const double* rows,
           "cannot extend dataset");
     s.extent_rows = end;
   }
-  WriteFilteredChunk(s.dataset.get(), rows, nrows, s.chunk_start,
-                     s.chunk_rows, s.width, where);
+  WriteChunkBytes(s.dataset.get(), c, s.chunk_start, where);
 }
 
-// Writes the buffered rows of an appendable dataset to the file.
+FilteredChunk FilterRows(const AppendableState& s, const double* rows,
+                         size_t nrows) {
+  return FilterChunk(rows, nrows * s.width, s.chunk_rows * s.width,
+                     Where{s.file_path, s.path});
+}
+
+// Writes the buffered rows of an appendable dataset to the file, filtered
+// now unless Filter() already did.
 void WriteBuffered(AppendableState& s) {
   if (!s.dirty || s.buffered_rows == 0) return;
-  WriteAppendableChunk(s, s.buffer.data(), s.buffered_rows);
+  const FilteredChunk c =
+      s.filtered.empty()
+          ? FilterRows(s, s.buffer.data(), s.buffered_rows)
+          : FilteredChunk{s.filtered.data(), s.filtered.size(), 0};
+  WriteAppendableChunk(s, c, s.buffered_rows);
+  s.filtered = std::vector<unsigned char>();
   s.dirty = false;
   if (s.buffered_rows == s.chunk_rows) {
     s.chunk_start += s.chunk_rows;
@@ -456,6 +666,21 @@ AppendableState& OpenState(const std::shared_ptr<AppendableState>& state) {
 }
 
 }  // namespace
+
+// --- Batch ---------------------------------------------------------------
+
+namespace {
+std::mutex batch_mutex;
+thread_local int batch_depth = 0;
+}  // namespace
+
+Batch::Batch() {
+  if (batch_depth++ == 0) batch_mutex.lock();
+}
+
+Batch::~Batch() {
+  if (--batch_depth == 0) batch_mutex.unlock();
+}
 
 // --- Handle --------------------------------------------------------------
 
@@ -535,13 +760,14 @@ void AppendableDataset::Append(const double* rows, size_t nrows) {
   while (nrows > 0) {
     // Whole chunks straight from the caller's memory when nothing is pending.
     if (s.buffered_rows == 0 && nrows >= s.chunk_rows) {
-      WriteAppendableChunk(s, rows, s.chunk_rows);
+      WriteAppendableChunk(s, FilterRows(s, rows, s.chunk_rows), s.chunk_rows);
       s.chunk_start += s.chunk_rows;
       rows += s.chunk_rows * s.width;
       nrows -= s.chunk_rows;
       continue;
     }
     const size_t take = std::min(nrows, s.chunk_rows - s.buffered_rows);
+    if (!s.filtered.empty()) s.filtered.clear();  // stale now
     s.buffer.insert(s.buffer.end(), rows, rows + take * s.width);
     s.buffered_rows += take;
     s.dirty = true;
@@ -572,6 +798,14 @@ void AppendableDataset::Append(double value) {
 }
 
 void AppendableDataset::Flush() { WriteBuffered(OpenState(state_)); }
+
+void AppendableDataset::Filter() {
+  AppendableState& s = OpenState(state_);
+  if (!s.dirty || s.buffered_rows == 0 || !s.filtered.empty()) return;
+  const FilteredChunk c = FilterRows(s, s.buffer.data(), s.buffered_rows);
+  const auto* bytes = static_cast<const unsigned char*>(c.data);
+  s.filtered.assign(bytes, bytes + c.bytes);
+}
 
 void AppendableDataset::Close() {
   if (state_) {
@@ -627,6 +861,18 @@ Handle FileAccess(const Where& where, H5F_libver_t high) {
   return fapl;
 }
 
+// Closes the groups writers held open and the reused properties, before the
+// file itself (open groups would keep it open).
+void ReleaseCached(FileState& s) {
+  s.groups.clear();
+  s.compressed_dcpls.clear();
+  s.lcpl.reset();
+  s.acpl.reset();
+  s.vlen_string.reset();
+  s.scalar_space.reset();
+  s.no_chunk_cache_dapl.reset();
+}
+
 // A clearer message than HDF5's when the file is not there at all.
 void RequireReadable(const std::string& path, const std::string& what) {
   if (::access(path.c_str(), R_OK) != 0) {
@@ -647,6 +893,58 @@ File File::Create(const std::string& path) {
       "cannot create file"));
   state->path = path;
   state->writable = true;
+  return File(std::move(state));
+}
+
+File File::CreateInMemory(const std::string& name, size_t size_hint) {
+  Silence();
+  const std::string root;
+  const Where where{name, root};
+  Handle fapl = FileAccess(where, H5F_LIBVER_V18);
+  // The image grows by whole increments (realloc + zero fill): one increment
+  // of about the expected size avoids repeated copies of a growing image.
+  constexpr size_t kMiB = size_t{1} << 20;
+  const size_t increment = std::max(kMiB, (size_hint + kMiB - 1) / kMiB * kMiB);
+  Check(H5Pset_fapl_core(fapl.get(), increment, /*backing_store=*/0), where,
+        "cannot select the in-memory driver");
+  // Closing closes every object still open in the file, so the buffer's
+  // fate is settled inside H5Fclose, while FileState is alive.
+  Check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG), where,
+        "cannot set the close degree");
+  auto state = std::make_shared<FileState>();
+  H5FD_file_image_callbacks_t callbacks = {
+      [](size_t size, H5FD_file_image_op_t, void* udata) -> void* {
+        void* p = std::malloc(size);
+        if (p) static_cast<internal::MemoryImage*>(udata)->allocated = size;
+        return p;
+      },
+      [](void* dest, const void* src, size_t size, H5FD_file_image_op_t,
+         void*) -> void* { return std::memcpy(dest, src, size); },
+      [](void* ptr, size_t size, H5FD_file_image_op_t, void* udata) -> void* {
+        void* p = std::realloc(ptr, size);
+        if (p) static_cast<internal::MemoryImage*>(udata)->allocated = size;
+        return p;
+      },
+      [](void* ptr, H5FD_file_image_op_t op, void* udata) -> herr_t {
+        auto* image = static_cast<internal::MemoryImage*>(udata);
+        if (op == H5FD_FILE_IMAGE_OP_FILE_CLOSE && image->keep) {
+          image->bytes = static_cast<char*>(ptr);
+        } else {
+          std::free(ptr);
+        }
+        return 0;
+      },
+      [](void* udata) -> void* { return udata; },
+      [](void*) -> herr_t { return 0; },
+      &state->image};
+  Check(H5Pset_file_image_callbacks(fapl.get(), &callbacks), where,
+        "cannot set the file image callbacks");
+  state->file.reset(CheckId(
+      H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), where,
+      "cannot create file in memory"));
+  state->path = name;
+  state->writable = true;
+  state->in_memory = true;
   return File(std::move(state));
 }
 
@@ -691,10 +989,56 @@ void File::Close() {
     }
   }
   s.appendables.clear();
+  ReleaseCached(s);
   if (H5Fclose(s.file.release()) < 0 && first_error.empty()) {
     first_error = "h5: " + s.path + ": cannot close file: " + TakeErrorStack();
   }
   if (!first_error.empty()) throw Error(first_error);
+}
+
+FileImage File::CloseToImage() {
+  FileState& s = state();
+  const std::string root;
+  const Where where{s.path, root};
+  if (!s.in_memory) {
+    Fail(where, "CloseToImage needs a file made by CreateInMemory", false);
+  }
+  for (auto& [path, weak] : s.appendables) {
+    if (auto a = weak.lock()) CloseAppendable(*a);
+  }
+  s.appendables.clear();
+  ReleaseCached(s);
+  // (H5Fget_file_image is no use here: HDF5 1.10 zeroes the superblock's
+  // status flags in its copy without updating the checksum.)
+  s.image.keep = true;
+  Check(H5Fclose(s.file.release()), where, "cannot close file");
+  FileImage image;
+  image.bytes_.reset(std::exchange(s.image.bytes, nullptr));
+  if (!image.bytes_) Fail(where, "the in-memory file left no image", false);
+  // The file ends at the end-of-file address of its superblock (version 2,
+  // as the [v18, v18] bounds make it: signature, version, offset and length
+  // sizes, flags, then base, extension and end-of-file addresses).
+  const auto* b = reinterpret_cast<const unsigned char*>(image.bytes_.get());
+  static constexpr unsigned char kSignature[8] = {0x89, 'H',  'D',  'F',
+                                                  '\r', '\n', 0x1a, '\n'};
+  if (s.image.allocated < 48 || std::memcmp(b, kSignature, 8) != 0 ||
+      b[8] < 2 || b[9] != 8) {
+    Fail(where, "the in-memory file does not start with a version 2 superblock",
+         false);
+  }
+  uint64_t base = 0, eof = 0;
+  for (int k = 7; k >= 0; --k) {
+    base = base << 8 | b[12 + k];
+    eof = eof << 8 | b[28 + k];
+  }
+  if (base != 0 || eof > s.image.allocated) {
+    Fail(where, "the in-memory file's superblock gives a size of " +
+                    std::to_string(eof) + " bytes in a buffer of " +
+                    std::to_string(s.image.allocated),
+         false);
+  }
+  image.size_ = static_cast<size_t>(eof);
+  return image;
 }
 
 void File::Flush() {
@@ -708,6 +1052,8 @@ void File::Flush() {
 }
 
 bool File::is_open() const { return state_ && state_->file.valid(); }
+
+bool File::in_memory() const { return state_ && state_->in_memory; }
 
 const std::string& File::path() const {
   static const std::string kEmpty;
@@ -738,23 +1084,21 @@ Group File::RequireGroup(const std::string& path) {
   FileState& s = state();
   const std::string p = NormalizePath(path);
   const Where where{s.path, p};
-  if (p == "/" || Exists(p)) {
-    Handle obj = OpenObject(s.file.get(), where);
-    if (H5Iget_type(obj.get()) != H5I_GROUP) {
-      Fail(where, "exists and is not a group", false);
-    }
-    return Group(std::move(obj), p);
-  }
-  Handle lcpl = MakeLcpl(where);
-  Handle group(CheckId(
-      H5Gcreate2(s.file.get(), p.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
-      where, "cannot create group"));
-  return Group(std::move(group), p);
+  const hid_t cached = CachedGroup(s, p, /*create=*/true);
+  // The caller's own handle, independent of the cache.
+  return Group(Handle(CheckId(H5Oopen(cached, ".", H5P_DEFAULT), where,
+                              "cannot open group")),
+               p);
 }
 
 bool File::Exists(const std::string& path) const {
   FileState& s = state();
   const std::string p = NormalizePath(path);
+  // Objects this File holds open exist (Remove() forgets them).
+  if (s.groups.count(p)) return true;
+  if (auto it = s.appendables.find(p); it != s.appendables.end()) {
+    if (auto a = it->second.lock(); a && a->dataset.valid()) return true;
+  }
   if (!LinkExists(s.file.get(), p)) return false;
   if (p == "/") return true;
   htri_t exists = H5Oexists_by_name(s.file.get(), p.c_str(), H5P_DEFAULT);
@@ -816,6 +1160,14 @@ std::vector<Entry> File::List(const std::string& path) const {
 void File::Remove(const std::string& path) {
   FileState& s = state();
   const std::string p = NormalizePath(path);
+  // Cached groups at or below `p` would outlive their link.
+  for (auto it = s.groups.begin(); it != s.groups.end();) {
+    const std::string& g = it->first;
+    const bool below = p == "/" || g == p ||
+                       (g.size() > p.size() && g.compare(0, p.size(), p) == 0 &&
+                        g[p.size()] == '/');
+    it = below ? s.groups.erase(it) : std::next(it);
+  }
   Check(H5Ldelete(s.file.get(), p.c_str(), H5P_DEFAULT), Where{s.path, p},
         "cannot remove link");
   s.appendables.erase(p);
@@ -852,17 +1204,29 @@ void File::CreateExternalLink(const std::string& path,
 
 namespace {
 
-Handle CreateDataset(const FileState& s, const std::string& p, hid_t type,
+// Creates the dataset at normalized path `p` in its parent group (held open
+// by the File; missing levels are made). An existing link is asked about
+// only when the creation fails, for the message.
+Handle CreateDataset(FileState& s, const std::string& p, hid_t type,
                      hid_t space, hid_t dcpl, hid_t dapl) {
   const Where where{s.path, p};
-  if (LinkExists(s.file.get(), p)) Fail(where, "already exists", false);
-  Handle lcpl = MakeLcpl(where);
-  return Handle(CheckId(H5Dcreate2(s.file.get(), p.c_str(), type, space,
-                                   lcpl.get(), dcpl, dapl),
-                        where, "cannot create dataset"));
+  if (p == "/") Fail(where, "already exists", false);
+  const auto [parent_path, name] = SplitParent(p);
+  const hid_t parent = CachedGroup(s, parent_path, /*create=*/true);
+  const hid_t id = H5Dcreate2(parent, name.c_str(), type, space, Lcpl(s, where),
+                              dcpl, dapl);
+  if (id < 0) {
+    const htri_t exists = H5Lexists(parent, name.c_str(), H5P_DEFAULT);
+    if (exists > 0) {
+      H5Eclear2(H5E_DEFAULT);
+      Fail(where, "already exists", false);
+    }
+    Fail(where, "cannot create dataset");
+  }
+  return Handle(id);
 }
 
-void WriteNumeric(const FileState& s, const std::string& path, hid_t file_type,
+void WriteNumeric(FileState& s, const std::string& path, hid_t file_type,
                   hid_t mem_type, const void* data,
                   const std::vector<hsize_t>& dims, const std::string& units,
                   const std::string& description) {
@@ -873,30 +1237,39 @@ void WriteNumeric(const FileState& s, const std::string& path, hid_t file_type,
   const bool compressed = !dims.empty() && n > 0;
   const std::vector<hsize_t> chunk =
       compressed ? ChunkDims(dims, kElementBytes) : std::vector<hsize_t>();
-  Handle dcpl = compressed ? CompressedDcpl(chunk, where)
-                           : Handle(CheckId(H5Pcreate(H5P_DATASET_CREATE),
-                                            where, "H5Pcreate"));
-  Handle dataset =
-      CreateDataset(s, p, file_type, space.get(), dcpl.get(), H5P_DEFAULT);
   // Chunks of whole rows are contiguous in `data`: filter them ourselves,
-  // outside HDF5's lock (see FilterChunk). Other shapes go through H5Dwrite.
+  // outside HDF5's lock (see FilterChunk), all before the HDF5 calls, which
+  // then run as one batch. Other shapes go through H5Dwrite.
   const bool whole_rows =
       compressed && H5Tget_size(file_type) == kElementBytes &&
       std::equal(chunk.begin() + 1, chunk.end(), dims.begin() + 1);
+  std::vector<std::vector<unsigned char>> filtered;
   if (whole_rows) {
     const size_t row_elements = Product(dims) / dims[0];
     const size_t row_bytes = row_elements * kElementBytes;
     for (hsize_t r = 0; r < dims[0]; r += chunk[0]) {
       const size_t nrows = std::min<hsize_t>(chunk[0], dims[0] - r);
-      WriteFilteredChunk(dataset.get(),
-                         static_cast<const unsigned char*>(data) + r * row_bytes,
-                         nrows, r, chunk[0], row_elements, where);
+      const FilteredChunk c = FilterChunk(
+          static_cast<const unsigned char*>(data) + r * row_bytes,
+          nrows * row_elements, chunk[0] * row_elements, where);
+      const auto* bytes = static_cast<const unsigned char*>(c.data);
+      filtered.emplace_back(bytes, bytes + c.bytes);
+    }
+  }
+  Batch batch;
+  const hid_t dcpl = compressed ? CompressedDcpl(s, chunk, where) : H5P_DEFAULT;
+  Handle dataset = CreateDataset(s, p, file_type, space.get(), dcpl, H5P_DEFAULT);
+  if (whole_rows) {
+    for (size_t k = 0; k < filtered.size(); ++k) {
+      WriteChunkBytes(dataset.get(),
+                      FilteredChunk{filtered[k].data(), filtered[k].size(), 0},
+                      k * chunk[0], where);
     }
   } else if (n > 0) {
     Check(H5Dwrite(dataset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
           where, "cannot write dataset");
   }
-  WriteUnitsAndDescription(dataset.get(), units, description, where);
+  WriteUnitsAndDescription(s, dataset.get(), units, description, where);
 }
 
 }  // namespace
@@ -916,6 +1289,8 @@ AppendableDataset File::CreateAppendable(const std::string& path, size_t width,
   a->rank = width == 1 ? 1 : 2;
   a->chunk_rows = std::max<size_t>(1, kChunkBytes / (sizeof(double) * width));
   if (expected_rows > 0) a->chunk_rows = std::min(a->chunk_rows, expected_rows);
+  // The buffer holds one chunk: sized once, not regrown row by row.
+  a->buffer.reserve(a->chunk_rows * width);
 
   hsize_t dims[2] = {0, width};
   hsize_t max_dims[2] = {H5S_UNLIMITED, width};
@@ -923,15 +1298,10 @@ AppendableDataset File::CreateAppendable(const std::string& path, size_t width,
                        "H5Screate_simple"));
   std::vector<hsize_t> chunk = {a->chunk_rows};
   if (a->rank == 2) chunk.push_back(width);
-  Handle dcpl = CompressedDcpl(chunk, where);
-  // Every chunk is written whole, once: a chunk cache would only hold memory.
-  Handle dapl(CheckId(H5Pcreate(H5P_DATASET_ACCESS), where, "H5Pcreate"));
-  Check(H5Pset_chunk_cache(dapl.get(), H5D_CHUNK_CACHE_NSLOTS_DEFAULT, 0,
-                           H5D_CHUNK_CACHE_W0_DEFAULT),
-        where, "cannot set chunk cache");
-  a->dataset = CreateDataset(s, p, H5T_IEEE_F64LE, space.get(), dcpl.get(),
-                             dapl.get());
-  WriteUnitsAndDescription(a->dataset.get(), units, description, where);
+  a->dataset = CreateDataset(s, p, H5T_IEEE_F64LE, space.get(),
+                             CompressedDcpl(s, chunk, where),
+                             NoChunkCacheDapl(s, where));
+  WriteUnitsAndDescription(s, a->dataset.get(), units, description, where);
   s.appendables[p] = a;
   return AppendableDataset(std::move(a));
 }
@@ -958,19 +1328,18 @@ void File::WriteArray(const std::string& path,
   FileState& s = state();
   const std::string p = NormalizePath(path);
   const Where where{s.path, p};
-  Handle type = VlenStringType(where);
+  const hid_t type = VlenString(s, where);
   Handle space = SimpleSpace({values.size()}, where);
-  Handle dataset =
-      CreateDataset(s, p, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT);
+  Handle dataset = CreateDataset(s, p, type, space.get(), H5P_DEFAULT, H5P_DEFAULT);
   std::vector<const char*> ptrs;
   ptrs.reserve(values.size());
   for (const std::string& v : values) ptrs.push_back(v.c_str());
   if (!values.empty()) {
-    Check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
+    Check(H5Dwrite(dataset.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT,
                    ptrs.data()),
           where, "cannot write dataset");
   }
-  WriteUnitsAndDescription(dataset.get(), "", description, where);
+  WriteUnitsAndDescription(s, dataset.get(), "", description, where);
 }
 
 void File::WriteString(const std::string& path, std::string_view text,
@@ -978,15 +1347,14 @@ void File::WriteString(const std::string& path, std::string_view text,
   FileState& s = state();
   const std::string p = NormalizePath(path);
   const Where where{s.path, p};
-  Handle type = VlenStringType(where);
-  Handle space = SimpleSpace({}, where);
-  Handle dataset =
-      CreateDataset(s, p, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t type = VlenString(s, where);
+  Handle dataset = CreateDataset(s, p, type, ScalarSpace(s, where), H5P_DEFAULT,
+                                 H5P_DEFAULT);
   const std::string owned(text);
   const char* ptr = owned.c_str();
-  Check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &ptr),
+  Check(H5Dwrite(dataset.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &ptr),
         where, "cannot write dataset");
-  WriteUnitsAndDescription(dataset.get(), "", description, where);
+  WriteUnitsAndDescription(s, dataset.get(), "", description, where);
 }
 
 void File::WriteTable(const std::string& path, const Table& table,
@@ -1060,12 +1428,11 @@ void File::WriteTable(const std::string& path, const Table& table,
 
   const std::vector<hsize_t> dims = {table.rows};
   Handle space = SimpleSpace(dims, where);
-  Handle dcpl = table.rows > 0
-                    ? CompressedDcpl(ChunkDims(dims, row_bytes), where)
-                    : Handle(CheckId(H5Pcreate(H5P_DATASET_CREATE), where,
-                                     "H5Pcreate"));
-  Handle dataset = CreateDataset(s, p, file_type.get(), space.get(), dcpl.get(),
-                                 H5P_DEFAULT);
+  const hid_t dcpl = table.rows > 0
+                         ? CompressedDcpl(s, ChunkDims(dims, row_bytes), where)
+                         : H5P_DEFAULT;
+  Handle dataset =
+      CreateDataset(s, p, file_type.get(), space.get(), dcpl, H5P_DEFAULT);
   if (table.rows > 0) {
     Check(H5Dwrite(dataset.get(), mem_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
                    rows.data()),
@@ -1073,9 +1440,9 @@ void File::WriteTable(const std::string& path, const Table& table,
   }
   std::vector<std::string> units;
   for (const Column& col : table.columns) units.push_back(col.units);
-  WriteStringAttrs(dataset.get(), "units", units, false, where);
+  WriteStringAttrs(s, dataset.get(), "units", units, false, false, where);
   if (!description.empty()) {
-    WriteStringAttrs(dataset.get(), "description", {description}, true, where);
+    WriteStringAttr(s, dataset.get(), "description", description, false, where);
   }
 }
 
@@ -1086,9 +1453,9 @@ void File::SetAttr(const std::string& path, const std::string& name,
   FileState& s = state();
   const std::string p = NormalizePath(path);
   const Where where{s.path, p};
-  Handle obj = OpenObject(s.file.get(), where);
-  WriteAttrRaw(obj.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, &value,
-               where);
+  AttrTarget obj(s, p);
+  WriteAttrRaw(s, obj.id(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, &value,
+               true, where);
 }
 
 void File::SetAttr(const std::string& path, const std::string& name,
@@ -1096,9 +1463,9 @@ void File::SetAttr(const std::string& path, const std::string& name,
   FileState& s = state();
   const std::string p = NormalizePath(path);
   const Where where{s.path, p};
-  Handle obj = OpenObject(s.file.get(), where);
-  WriteAttrRaw(obj.get(), name, H5T_STD_I64LE, H5T_NATIVE_INT64, {}, &value,
-               where);
+  AttrTarget obj(s, p);
+  WriteAttrRaw(s, obj.id(), name, H5T_STD_I64LE, H5T_NATIVE_INT64, {}, &value,
+               true, where);
 }
 
 void File::SetAttr(const std::string& path, const std::string& name,
@@ -1106,8 +1473,8 @@ void File::SetAttr(const std::string& path, const std::string& name,
   FileState& s = state();
   const std::string p = NormalizePath(path);
   const Where where{s.path, p};
-  Handle obj = OpenObject(s.file.get(), where);
-  WriteStringAttrs(obj.get(), name, {std::string(value)}, true, where);
+  AttrTarget obj(s, p);
+  WriteStringAttr(s, obj.id(), name, value, true, where);
 }
 
 void File::SetAttr(const std::string& path, const std::string& name,
@@ -1115,9 +1482,9 @@ void File::SetAttr(const std::string& path, const std::string& name,
   FileState& s = state();
   const std::string p = NormalizePath(path);
   const Where where{s.path, p};
-  Handle obj = OpenObject(s.file.get(), where);
-  WriteAttrRaw(obj.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
-               {value.size()}, value.data(), where);
+  AttrTarget obj(s, p);
+  WriteAttrRaw(s, obj.id(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+               {value.size()}, value.data(), true, where);
 }
 
 void File::SetAttr(const std::string& path, const std::string& name,
@@ -1125,9 +1492,9 @@ void File::SetAttr(const std::string& path, const std::string& name,
   FileState& s = state();
   const std::string p = NormalizePath(path);
   const Where where{s.path, p};
-  Handle obj = OpenObject(s.file.get(), where);
-  WriteAttrRaw(obj.get(), name, H5T_STD_I64LE, H5T_NATIVE_INT64,
-               {value.size()}, value.data(), where);
+  AttrTarget obj(s, p);
+  WriteAttrRaw(s, obj.id(), name, H5T_STD_I64LE, H5T_NATIVE_INT64,
+               {value.size()}, value.data(), true, where);
 }
 
 void File::SetAttr(const std::string& path, const std::string& name,
@@ -1135,8 +1502,8 @@ void File::SetAttr(const std::string& path, const std::string& name,
   FileState& s = state();
   const std::string p = NormalizePath(path);
   const Where where{s.path, p};
-  Handle obj = OpenObject(s.file.get(), where);
-  WriteStringAttrs(obj.get(), name, value, false, where);
+  AttrTarget obj(s, p);
+  WriteStringAttrs(s, obj.id(), name, value, false, true, where);
 }
 
 // --- File: readers -------------------------------------------------------

@@ -39,6 +39,25 @@
 //   filtered by HDF5 in H5Dwrite.
 // * Every dataset written here carries a "units" attribute (empty string
 //   when dimensionless) and, when given, a "description" attribute.
+// * Files in memory. Thread-safe libhdf5 also holds its lock through every
+//   metadata write and the system calls under it, so a run file is built by
+//   `CreateInMemory` with HDF5's core driver (no backing store) and
+//   `CloseToImage` hands back its bytes; the caller writes them to disk
+//   (AtomicOutput::CommitBytes) outside the lock. The image is the same
+//   HDF5 file a disk-backed File would hold: same objects, layout and bytes
+//   of data.
+// * Fewer calls per object. A File keeps the groups its writers touched open
+//   (a dataset is created in its parent by name, an attribute on a group
+//   needs no open) and reuses one set of creation properties; attributes of
+//   a dataset just created are not looked up before they are made.
+// * Batches. Thread-safe libhdf5 takes its lock around each call, so two
+//   threads that each make hundreds of short calls in a row (creating a
+//   run's datasets, closing them) hand the lock back and forth on every call,
+//   a futex wake and a context switch each time. A `Batch` held around such
+//   a run of calls makes other threads' batches wait once instead. Filtering
+//   stays outside batches: AppendableDataset::Filter() compresses a series'
+//   last chunk before the batch that closes it, and WriteArray filters all
+//   its chunks before its calls.
 // * Thread use: one File object per thread; HDF5 serialises calls internally.
 #ifndef OPENKRASH_SCHEDULER_H5FILE_H_
 #define OPENKRASH_SCHEDULER_H5FILE_H_
@@ -48,6 +67,7 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -61,6 +81,16 @@ namespace openkrash::h5 {
 class Error : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// While alive, no other thread's Batch runs: wrap a long run of HDF5 calls
+// (no computation) in one. Nests within a thread.
+class Batch {
+ public:
+  Batch();
+  ~Batch();
+  Batch(const Batch&) = delete;
+  Batch& operator=(const Batch&) = delete;
 };
 
 // Owns one HDF5 identifier and closes it with the matching H5?close.
@@ -128,6 +158,10 @@ class AppendableDataset {
   void Append(double value);
   // Writes buffered rows to the file (does not fsync).
   void Flush();
+  // Shuffles and deflates the buffered rows now, without any HDF5 call, so
+  // that the next Flush() or Close() only hands the chunk to HDF5 (e.g.
+  // inside a Batch). Appending afterwards makes it stale, not wrong.
+  void Filter();
   // Flushes and releases the dataset; further appends throw.
   void Close();
 
@@ -168,6 +202,21 @@ struct Table {
   int Find(std::string_view name) const;
 };
 
+// The bytes of a complete HDF5 file built in memory (File::CloseToImage).
+class FileImage {
+ public:
+  const char* data() const { return bytes_.get(); }
+  size_t size() const { return size_; }
+
+ private:
+  friend class File;
+  struct Free {
+    void operator()(char* p) const { std::free(p); }
+  };
+  std::unique_ptr<char, Free> bytes_;
+  size_t size_ = 0;
+};
+
 enum class Kind { kGroup, kDataset, kDatatype, kExternalLink, kDangling };
 
 struct Entry {
@@ -179,6 +228,11 @@ class File {
  public:
   // Creates (truncating) a file for writing.
   static File Create(const std::string& path);
+  // Creates a file held in memory only; nothing is written to disk.
+  // `name` names it in messages and must not be the name of another open
+  // file. `size_hint`: the expected file size in bytes (0 = unknown), so the
+  // image is allocated once. Close() discards it; CloseToImage() keeps it.
+  static File CreateInMemory(const std::string& name, size_t size_hint = 0);
   static File OpenReadOnly(const std::string& path);
   // Opens an existing file for reading and writing (e.g. results.h5 reruns).
   static File OpenReadWrite(const std::string& path);
@@ -194,10 +248,17 @@ class File {
   // Flushes and closes every open AppendableDataset, then the file. Objects
   // still open elsewhere (Group handles) keep the file open until released.
   void Close();
+  // For a file made by CreateInMemory: closes it like Close() and returns
+  // the bytes of the complete HDF5 file, exactly those a disk-backed File
+  // would have left, ready to be written out. (Closing an in-memory file
+  // also closes objects still open in it: Group handles become invalid.)
+  FileImage CloseToImage();
   // Writes buffered appendable rows and asks HDF5 to flush its caches.
   void Flush();
 
   bool is_open() const;
+  // Made by CreateInMemory.
+  bool in_memory() const;
   const std::string& path() const;
   hid_t id() const;
 

@@ -1,6 +1,7 @@
 #include "scheduler/run_writer.h"
 
 #include <cmath>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -16,6 +17,14 @@ std::string SummaryAttributeName(const std::string& metric) {
     if (c == '/') c = '.';
   return s;
 }
+
+namespace {
+
+// Runs whose series would exceed this (uncompressed) are streamed to the
+// temporary file instead of built in memory, bounding memory per case.
+constexpr double kInMemoryMaxBytes = 512.0 * (1 << 20);
+
+}  // namespace
 
 struct H5RunWriter::Impl {
   std::string path;
@@ -39,11 +48,25 @@ bool H5RunWriter::committed() const { return impl_->committed; }
 void H5RunWriter::Begin(const Model& model, const std::vector<ChannelInfo>& channels) {
   Impl& I = *impl_;
   I.out = std::make_unique<h5::AtomicOutput>(I.path);
-  I.file = h5::File::Create(I.out->temp_path());
   I.channels = channels;
   // Rows the run will write (t = 0 plus every output step).
   const int64_t nsteps = std::max<int64_t>(1, std::llround(model.t_end / model.dt));
   const size_t expected_rows = static_cast<size_t>(nsteps / model.output_every + 2);
+  // The file is built in memory (all HDF5 work without system calls under
+  // its lock) and written out in one piece by End(); very long runs stream
+  // to the temporary instead. Series deflate to about 55-60 %; post-run
+  // arrays (filtered copies) add a part again.
+  // Creating the file, its datasets and attributes is one run of HDF5 calls.
+  h5::Batch batch;
+  double series_bytes = 0;
+  if (I.options.time_histories)
+    for (const ChannelInfo& c : channels) series_bytes += 8.0 * c.width * expected_rows;
+  if (series_bytes <= kInMemoryMaxBytes) {
+    const double hint = 0.8 * series_bytes + model.source_text.size() + (256 << 10);
+    I.file = h5::File::CreateInMemory(I.out->temp_path(), static_cast<size_t>(hint));
+  } else {
+    I.file = h5::File::Create(I.out->temp_path());
+  }
   if (I.options.time_histories) {
     I.datasets.reserve(channels.size());
     for (const ChannelInfo& c : channels)
@@ -83,6 +106,10 @@ void H5RunWriter::WriteArray(const std::string& path, const std::vector<double>&
 void H5RunWriter::End(const Model& model, const RunSummary& s) {
   Impl& I = *impl_;
   h5::File& f = I.file;
+  // Compress every series' last chunk first; the HDF5 calls that follow,
+  // down to the close, then run as one batch.
+  for (auto& d : I.datasets) d.Filter();
+  std::optional<h5::Batch> batch(std::in_place);
   for (auto& d : I.datasets) d.Close();
   f.RequireGroup("/summary");
   f.SetAttr("/summary", "status", StatusName(s.status));
@@ -100,8 +127,15 @@ void H5RunWriter::End(const Model& model, const RunSummary& s) {
   for (const auto& a : s.text_attrs)
     if (f.Exists(a.path)) f.SetAttr(a.path, a.name, a.value);
   (void)model;
-  f.Close();
-  I.out->Commit();
+  if (f.in_memory()) {
+    const h5::FileImage image = f.CloseToImage();
+    batch.reset();
+    I.out->CommitBytes(image.data(), image.size());
+  } else {
+    f.Close();
+    batch.reset();
+    I.out->Commit();
+  }
   I.committed = true;
 }
 

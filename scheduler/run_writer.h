@@ -2,9 +2,12 @@
 // The HDF5 writer of one run (SPEC §5): an OutputSink that turns every
 // engine channel into a chunked, compressed dataset under its path, with
 // units and description attributes, and writes /summary and provenance at
-// the end. The file is written under a temporary name and renamed into
-// place only when complete (atomic_file.h), so a reader never sees half a
-// file; a diverged run still commits, with status "diverged".
+// the end. The file is built in memory (h5::File::CreateInMemory: HDF5's
+// global lock is then never held across a system call) and End() writes it
+// under a temporary name, fsyncs and renames it into place (atomic_file.h),
+// so a reader never sees half a file; runs too long to hold in memory stream
+// to the temporary instead. A diverged run still commits, with status
+// "diverged".
 #include <memory>
 #include <string>
 #include <vector>

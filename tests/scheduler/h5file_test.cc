@@ -904,6 +904,175 @@ TEST_CASE("paths normalise to one absolute form") {
   CHECK(NormalizePath("//masses//./floor") == "/masses/floor");
 }
 
+// --- Files built in memory ------------------------------------------------
+
+// The same writes, in the order a run writer makes them: series of several
+// shapes (one with a partial last chunk), whole arrays, strings, a table,
+// attributes of every kind, some replaced, on the root, groups and datasets.
+void WriteSampleContent(File& f) {
+  AppendableDataset t = f.CreateAppendable("time", 1, "s", "time");
+  AppendableDataset p =
+      f.CreateAppendable("masses/floor/position", 3, "m", "p_WB", 300);
+  AppendableDataset k = f.CreateAppendable("beams/b1/kr", 6, "1", "");
+  for (int r = 0; r < 2000; ++r) {
+    const double x = 1e-4 * r;
+    t.Append(x);
+    p.Append({std::sin(x), std::cos(x), -x});
+    k.Append({x, 2 * x, 3 * x, 4 * x, 5 * x, 6 * x});
+  }
+  const std::vector<double> awkward = AwkwardValues();
+  f.WriteArray("masses/floor/awkward", awkward, "m/s", "");
+  const int64_t counts[6] = {1, -2, 3, -4, int64_t{1} << 60, 0};
+  f.WriteArray("beams/b1/counts", counts, {3, 2}, "", "pairs");
+  f.WriteArray("names", std::vector<std::string>{"a", "b\u00e9", ""}, "ids");
+  f.WriteString("provenance/model_json", "{\"name\": \"x\"}", "the model");
+  f.WriteTable("table", SampleTable(), "rows");
+  f.SetAttr("/", "schema", "openkrash.run/1");
+  f.SetAttr("/", "dt", 1e-5);
+  f.SetAttr("/", "status", "running");
+  f.SetAttr("/", "status", "finished");  // replaced
+  f.SetAttr("/provenance", "warnings", std::vector<std::string>{"w1", "w2"});
+  f.RequireGroup("summary");
+  f.SetAttr("/summary", "n", int64_t{7});
+  f.SetAttr("/summary", "peaks", std::vector<double>{1.5, -2.5});
+  f.SetAttr("/summary", "steps", std::vector<int64_t>{});
+  if (f.Exists("/beams/b1")) f.SetAttr("/beams/b1", "ruptured_at", std::nan(""));
+  if (f.Exists("/beams/b2")) f.SetAttr("/beams/b2", "ruptured_at", 1.0);
+  f.SetAttr("/beams/b1/kr", "units", "rad");  // replaced on an open series
+  p.Close();
+  f.SetAttr("/masses/floor/position", "frame", "W");
+}
+
+// What a reader of the file at `path` sees, as text: every object with its
+// kind, shape, storage, filters and attributes (name, HDF5 type, value
+// bits), and the bits of every dataset.
+std::string ReaderView(const std::string& path) {
+  const File f = File::OpenReadOnly(path);
+  std::ostringstream out;
+  auto type_text = [](hid_t type) {
+    std::ostringstream t;
+    t << H5Tget_class(type) << "/" << H5Tget_size(type);
+    if (H5Tget_class(type) == H5T_STRING) {
+      t << "/var" << H5Tis_variable_str(type) << "/cset" << H5Tget_cset(type)
+        << "/pad" << H5Tget_strpad(type);
+    }
+    return t.str();
+  };
+  auto attrs = [&](const std::string& p) {
+    for (const std::string& name : f.ListAttrs(p)) {
+      hid_t a = H5Aopen_by_name(f.id(), p.c_str(), name.c_str(), H5P_DEFAULT,
+                                H5P_DEFAULT);
+      REQUIRE(a >= 0);
+      hid_t type = H5Aget_type(a);
+      hid_t space = H5Aget_space(a);
+      out << "  @" << name << " " << type_text(type) << " n"
+          << H5Sget_simple_extent_npoints(space) << " rank"
+          << H5Sget_simple_extent_ndims(space) << " = ";
+      if (H5Tget_class(type) == H5T_STRING) {
+        for (const std::string& v : f.ReadAttrStrings(p, name)) out << "[" << v << "]";
+      } else if (H5Tget_class(type) == H5T_FLOAT) {
+        for (double v : f.ReadAttrDoubles(p, name)) out << Bits(v) << " ";
+      } else {
+        for (int64_t v : f.ReadAttrInts(p, name)) out << v << " ";
+      }
+      out << "\n";
+      H5Sclose(space);
+      H5Tclose(type);
+      H5Aclose(a);
+    }
+  };
+  std::function<void(const std::string&)> walk = [&](const std::string& g) {
+    out << g << " group\n";
+    attrs(g);
+    for (const Entry& e : f.List(g)) {
+      const std::string p = (g == "/" ? "" : g) + "/" + e.name;
+      if (e.kind == Kind::kGroup) {
+        walk(p);
+        continue;
+      }
+      REQUIRE(e.kind == Kind::kDataset);
+      const DatasetLayout layout = LayoutOf(f, p);
+      out << p << " dataset layout" << layout.layout << " chunk";
+      for (hsize_t c : layout.chunk) out << " " << c;
+      out << " filters";
+      for (H5Z_filter_t z : layout.filters) out << " " << z;
+      out << " deflate" << layout.deflate_level << " dims";
+      for (hsize_t d : f.Dims(p)) out << " " << d;
+      hid_t ds = H5Dopen2(f.id(), p.c_str(), H5P_DEFAULT);
+      hid_t type = H5Dget_type(ds);
+      out << " type " << type_text(type) << "\n  data";
+      if (H5Tget_class(type) == H5T_STRING) {
+        for (const std::string& v : f.ReadStrings(p)) out << " [" << v << "]";
+      } else if (H5Tget_class(type) == H5T_COMPOUND) {
+        const Table t = f.ReadTable(p);
+        for (const Column& c : t.columns) {
+          out << " " << c.name << ":";
+          for (double v : c.f) out << Bits(v) << ",";
+          for (int64_t v : c.i) out << v << ",";
+          for (const std::string& v : c.s) out << v << ",";
+        }
+      } else {
+        for (double v : f.ReadDoubles(p)) out << " " << Bits(v);
+      }
+      out << "\n";
+      H5Tclose(type);
+      H5Dclose(ds);
+      attrs(p);
+    }
+  };
+  walk("/");
+  return out.str();
+}
+
+TEST_CASE("a file built in memory and committed holds exactly what the same "
+          "writes leave in a file on disk") {
+  TempDir dir;
+  {
+    File f = File::Create(dir / "disk.h5");
+    WriteSampleContent(f);
+    f.Close();
+  }
+  {
+    AtomicOutput out(dir / "memory.h5");
+    File f = File::CreateInMemory(out.temp_path(), 64 << 10);
+    CHECK(f.in_memory());
+    WriteSampleContent(f);
+    const FileImage image = f.CloseToImage();
+    CHECK_FALSE(f.is_open());
+    // Nothing reached the disk before the commit.
+    CHECK(dir.Names() == std::set<std::string>{"disk.h5"});
+    out.CommitBytes(image.data(), image.size());
+    CHECK(out.committed());
+  }
+  CHECK(dir.Names() == std::set<std::string>{"disk.h5", "memory.h5"});
+  // Same objects at the same addresses: only the objects' timestamps and
+  // the checksums over them may differ.
+  CHECK(fs::file_size(dir / "memory.h5") == fs::file_size(dir / "disk.h5"));
+  const std::string disk = ReaderView(dir / "disk.h5");
+  CHECK(disk.find("/masses/floor/position dataset") != std::string::npos);
+  CHECK(disk.find("@status") != std::string::npos);
+  CHECK(ReaderView(dir / "memory.h5") == disk);
+}
+
+TEST_CASE("an in-memory file closed without CloseToImage leaves nothing, and "
+          "a file on disk has no image to give") {
+  TempDir dir;
+  {
+    File f = File::CreateInMemory(dir / "gone.h5");
+    f.SetAttr("/", "x", 1.0);
+    f.Close();
+  }
+  {
+    File f = File::CreateInMemory(dir / "dropped.h5");
+    f.WriteArray("a", std::vector<double>{1, 2}, "m", "");
+  }
+  CHECK(dir.Names().empty());
+  File f = File::Create(dir / "disk.h5");
+  CHECK_FALSE(f.in_memory());
+  CHECK_THAT(ErrorOf([&] { f.CloseToImage(); }),
+             Catch::Contains("CreateInMemory"));
+}
+
 // --- AtomicOutput ---------------------------------------------------------
 
 TEST_CASE("an AtomicOutput dropped without Commit leaves nothing behind") {
