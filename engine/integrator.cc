@@ -65,6 +65,7 @@ void StepKrash(const Model& m, State& s, Workspace& ws) {
   // Predictor.
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector4d qd = QuatDot(s.y.q_WB[i], s.y.w_B[i]);
+    ws.qdot[i] = qd;  // the corrector's u̇(t) for the attitude
     yp.p_W[i] = s.y_prev.p_W[i] + 2 * h * s.y.v_W[i];
     yp.v_W[i] = s.y_prev.v_W[i] + 2 * h * s.f.a_W[i];
     yp.q_WB[i] = AddQuat(s.y_prev.q_WB[i], 2 * h, qd);
@@ -80,8 +81,7 @@ void StepKrash(const Model& m, State& s, Workspace& ws) {
     const Vec3 pc = s.y.p_W[i] + 0.5 * h * (yp.v_W[i] + s.y.v_W[i]);
     const Vec3 vc = s.y.v_W[i] + 0.5 * h * (ws.f_trial.a_W[i] + s.f.a_W[i]);
     const Eigen::Vector4d qc =
-        s.y.q_WB[i].coeffs() + 0.5 * h * (QuatDot(yp.q_WB[i], yp.w_B[i]) +
-                                          QuatDot(s.y.q_WB[i], s.y.w_B[i]));
+        s.y.q_WB[i].coeffs() + 0.5 * h * (QuatDot(yp.q_WB[i], yp.w_B[i]) + ws.qdot[i]);
     const Vec3 wc = s.y.w_B[i] + 0.5 * h * (ws.f_trial.dw_B[i] + s.f.dw_B[i]);
     yn.p_W[i] = 0.8 * pc + 0.2 * yp.p_W[i];
     yn.v_W[i] = 0.8 * vc + 0.2 * yp.v_W[i];

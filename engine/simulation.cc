@@ -58,6 +58,7 @@ Workspace MakeWorkspace(const Model& m) {
   ws.y_trial.Resize(m.nmass);
   ws.f_trial.Resize(m.nmass);
   ws.R_WB.assign(m.nmass, Mat3::Identity());
+  ws.qdot.assign(m.nmass, Eigen::Vector4d::Zero());
   ws.w_W.assign(m.nmass, Vec3::Zero());
   ws.force_W.assign(m.nmass, Vec3::Zero());
   ws.torque_W.assign(m.nmass, Vec3::Zero());

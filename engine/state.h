@@ -115,6 +115,7 @@ struct Workspace {
   BodyStates y_trial;
   BodyRates f_trial;
   std::vector<Mat3> R_WB;     // rotation matrices of the state being evaluated
+  std::vector<Eigen::Vector4d> qdot;  // KRASH: attitude rates at t, predictor to corrector
   std::vector<Vec3> w_W;      // angular velocity in ground axes
   std::vector<Vec3> force_W;  // total applied force per mass
   std::vector<Vec3> torque_W; // total applied moment per mass, ground axes
