@@ -24,7 +24,10 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Threads REQUIRED)
-find_package(ZLIB REQUIRED)
+find_package(ZLIB REQUIRED)  # tests: an independent inflate of our chunks
+find_package(PkgConfig REQUIRED)
+# Chunk compression (scheduler/h5file.cc): libdeflate, zlib format.
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 
 configure_file(engine/version.h.in ${CMAKE_BINARY_DIR}/generated/openkrash/version.h @ONLY)
 
@@ -42,7 +45,7 @@ file(GLOB SCHED_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scheduler/*.cc)
 add_library(openkrash_sched STATIC ${SCHED_SOURCES})
 target_include_directories(openkrash_sched PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(openkrash_sched PUBLIC openkrash_engine nlohmann_json::nlohmann_json
-  spdlog::spdlog TBB::tbb ${HDF5_C_LIBRARIES} ZLIB::ZLIB Threads::Threads)
+  spdlog::spdlog TBB::tbb ${HDF5_C_LIBRARIES} PkgConfig::LIBDEFLATE Threads::Threads)
 target_compile_definitions(openkrash_sched PUBLIC ${HDF5_DEFINITIONS})
 
 # --- the command ---------------------------------------------------------

@@ -1,7 +1,7 @@
 #include "scheduler/h5file.h"
 
 #include <unistd.h>
-#include <zlib.h>
+#include <libdeflate.h>
 
 #include <algorithm>
 #include <bit>
@@ -88,7 +88,10 @@ using internal::FileState;
 
 // Chunks near this size balance compression ratio against partial reads.
 constexpr size_t kChunkBytes = 32 * 1024;
-constexpr unsigned kDeflateLevel = 4;
+// Level 1: shuffled time histories of doubles deflate to ~70 % whatever the
+// level (section-drop: 3.70 MB at 1, 3.66 MB at 4, 3.66 MB at 6), while
+// level 4 costs 1.6x the compression time of level 1.
+constexpr unsigned kDeflateLevel = 1;
 
 // The automatic error printing is a per-thread setting in thread-safe builds.
 void Silence() {
@@ -512,10 +515,11 @@ bool IsNumeric(hid_t type) {
 //
 // * Shuffle (H5Z_filter_shuffle, element size = the file type's size, 8):
 //   byte i of element j goes to offset i * n + j for n elements.
-// * Deflate (H5Z_filter_deflate): zlib's compress2 at the dataset's level,
-//   i.e. zlib format (header + Adler-32). Like HDF5 1.10 we keep the deflated
-//   chunk even when it is a few bytes larger than the raw one (incompressible
-//   data: stored blocks), so every chunk has filter mask 0.
+// * Deflate (H5Z_filter_deflate): libdeflate at the dataset's level, in
+//   zlib format (header + Adler-32) as HDF5's filter writes and reads it.
+//   Like HDF5 1.10 we keep the deflated chunk even when it is a few bytes
+//   larger than the raw one (incompressible data: stored blocks), so every
+//   chunk has filter mask 0.
 // * A chunk is always full-size: rows past the data are zeros; readers see
 //   only the dataset extent.
 
@@ -530,12 +534,12 @@ static_assert(sizeof(double) == 8 && std::numeric_limits<double>::is_iec559);
 
 constexpr size_t kElementBytes = 8;
 
-// A zlib deflate stream kept for a thread's lifetime.
-struct DeflateStream {
-  z_stream z{};
-  bool ready = false;
-  ~DeflateStream() {
-    if (ready) deflateEnd(&z);
+// A libdeflate compressor kept for a thread's lifetime (its state is
+// allocated once, not per chunk).
+struct DeflateCompressor {
+  libdeflate_compressor* c = nullptr;
+  ~DeflateCompressor() {
+    if (c) libdeflate_free_compressor(c);
   }
 };
 
@@ -569,32 +573,20 @@ FilteredChunk FilterChunk(const void* src, size_t elements,
     std::memset(shuffled.data(), 0, nbytes);
     std::memcpy(shuffled.data(), in, elements * kElementBytes);
   }
-  // compress2() would allocate and clear ~256 KiB of deflate state per
-  // chunk (page faults included, for hundreds of small chunks per run); one
-  // stream per thread, reset per chunk, gives the same bytes (zlib:
-  // deflateReset is deflateEnd + deflateInit without the reallocation).
-  thread_local DeflateStream stream;
-  if (!stream.ready) {
-    const int init = deflateInit(&stream.z, static_cast<int>(kDeflateLevel));
-    if (init != Z_OK) {
-      Fail(where, "deflate init failed (zlib status " + std::to_string(init) + ")",
-           false);
-    }
-    stream.ready = true;
-  } else {
-    deflateReset(&stream.z);
+  // libdeflate writes the same zlib format as zlib's compress2 (header,
+  // deflate blocks, Adler-32), which HDF5's deflate filter decodes, at
+  // about 2.7x zlib's speed on these chunks: compression is most of the
+  // cost of writing a case.
+  thread_local DeflateCompressor comp;
+  if (!comp.c) {
+    comp.c = libdeflate_alloc_compressor(static_cast<int>(kDeflateLevel));
+    if (!comp.c) Fail(where, "cannot allocate a deflate compressor", false);
   }
-  compressed.resize(deflateBound(&stream.z, static_cast<uLong>(nbytes)));
-  stream.z.next_in = shuffled.data();
-  stream.z.avail_in = static_cast<uInt>(nbytes);
-  stream.z.next_out = compressed.data();
-  stream.z.avail_out = static_cast<uInt>(compressed.size());
-  const int status = deflate(&stream.z, Z_FINISH);
-  if (status != Z_STREAM_END) {
-    Fail(where, "deflate failed (zlib status " + std::to_string(status) + ")",
-         false);
-  }
-  return {compressed.data(), static_cast<size_t>(stream.z.total_out), 0};
+  compressed.resize(libdeflate_zlib_compress_bound(comp.c, nbytes));
+  const size_t out_bytes = libdeflate_zlib_compress(comp.c, shuffled.data(), nbytes,
+                                                    compressed.data(), compressed.size());
+  if (out_bytes == 0) Fail(where, "deflate failed: output larger than its bound", false);
+  return {compressed.data(), out_bytes, 0};
 }
 
 // Hands one filtered chunk of whole rows to HDF5: `first_row` is a multiple

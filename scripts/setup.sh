@@ -4,7 +4,7 @@
 set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config
-  libeigen3-dev libtbb-dev libhdf5-dev zlib1g-dev nlohmann-json3-dev libspdlog-dev
+  libeigen3-dev libtbb-dev libhdf5-dev zlib1g-dev libdeflate-dev nlohmann-json3-dev libspdlog-dev
   catch2 libcli11-dev libbenchmark-dev
   python3 python3-h5py python3-numpy python3-matplotlib python3-jsonschema
 )

@@ -12,7 +12,7 @@ catch_discover_tests(engine_tests TEST_PREFIX "engine: ")
 file(GLOB SCHED_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scheduler/*_test.cc)
 if(SCHED_TESTS)
   add_executable(scheduler_tests main.cc ${SCHED_TESTS})
-  target_link_libraries(scheduler_tests PRIVATE openkrash_sched Catch2::Catch2)
+  target_link_libraries(scheduler_tests PRIVATE openkrash_sched Catch2::Catch2 ZLIB::ZLIB)
   target_compile_definitions(scheduler_tests PRIVATE OPENKRASH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     OPENKRASH_BINARY="$<TARGET_FILE:openkrash>")
   add_dependencies(scheduler_tests openkrash)

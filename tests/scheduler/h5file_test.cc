@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -212,7 +213,7 @@ TEST_CASE("appendable rows reach the file one whole chunk at a time, not one "
 }
 
 TEST_CASE("appendable and whole-array datasets are chunked at 16-64 KiB with "
-          "shuffle then deflate level 4") {
+          "shuffle then deflate level 1") {
   TempDir dir;
   File f = File::Create(dir / "run.h5");
   for (size_t width : {1, 3, 9, 100}) {
@@ -229,7 +230,7 @@ TEST_CASE("appendable and whole-array datasets are chunked at 16-64 KiB with "
     CHECK(bytes <= 64 * 1024);
     CHECK(l.filters == std::vector<H5Z_filter_t>{H5Z_FILTER_SHUFFLE,
                                                  H5Z_FILTER_DEFLATE});
-    CHECK(l.deflate_level == 4);
+    CHECK(l.deflate_level == 1);
   }
   std::vector<double> big(200 * 300, 0.25);
   f.WriteArray("big", big.data(), {200, 300}, "Pa", "");
@@ -237,7 +238,7 @@ TEST_CASE("appendable and whole-array datasets are chunked at 16-64 KiB with "
   REQUIRE(l.layout == H5D_CHUNKED);
   CHECK(8 * l.chunk[0] * l.chunk[1] <= 64 * 1024);
   CHECK(l.chunk[1] == 300);
-  CHECK(l.deflate_level == 4);
+  CHECK(l.deflate_level == 1);
 }
 
 TEST_CASE("thousands of series appended one row at a time read back intact") {
@@ -328,6 +329,21 @@ std::vector<StoredChunk> StoredChunks(hid_t file, const std::string& path) {
     return a.first_row < b.first_row;
   });
   return out;
+}
+
+// Bytes of one unfiltered chunk of a dataset of 8-byte elements.
+size_t RawChunkBytes(hid_t file, const std::string& path) {
+  hid_t ds = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+  REQUIRE(ds >= 0);
+  hid_t dcpl = H5Dget_create_plist(ds);
+  hsize_t dims[H5S_MAX_RANK];
+  const int rank = H5Pget_chunk(dcpl, H5S_MAX_RANK, dims);
+  H5Pclose(dcpl);
+  H5Dclose(ds);
+  REQUIRE(rank > 0);
+  size_t n = 8;
+  for (int k = 0; k < rank; ++k) n *= dims[k];
+  return n;
 }
 
 // The stored (filtered) bytes of the chunk at `first_row`.
@@ -490,7 +506,18 @@ TEST_CASE("a chunk deflate cannot shrink is still stored deflated, as HDF5 "
   CHECK(chunks[1].bytes < 8 * chunk_rows);
 }
 
-TEST_CASE("filtered chunks are byte for byte the chunks HDF5's own shuffle "
+// Our deflate (libdeflate) and HDF5's (zlib) write different but equally
+// valid streams, so the check is on what a reader gets: zlib itself
+// decodes both to the same shuffled bytes, and the stream sizes stay close.
+std::vector<unsigned char> ZlibInflate(const std::vector<unsigned char>& in, size_t raw_bytes) {
+  std::vector<unsigned char> out(raw_bytes);
+  uLongf n = static_cast<uLongf>(raw_bytes);
+  REQUIRE(uncompress(out.data(), &n, in.data(), static_cast<uLong>(in.size())) == Z_OK);
+  REQUIRE(n == raw_bytes);
+  return out;
+}
+
+TEST_CASE("filtered chunks decode with zlib to the bytes HDF5's own shuffle "
           "and deflate produce") {
   TempDir dir;
   const std::string name = dir / "run.h5";
@@ -560,7 +587,10 @@ TEST_CASE("filtered chunks are byte for byte the chunks HDF5's own shuffle "
       std::vector<unsigned char> bytes_b = RawChunk(file, theirs, b[k].first_row, mask_b);
       CHECK(a[k].first_row == b[k].first_row);
       CHECK(mask_a == mask_b);
-      CHECK(bytes_a == bytes_b);
+      const size_t raw = RawChunkBytes(file, ours);
+      CHECK(ZlibInflate(bytes_a, raw) == ZlibInflate(bytes_b, raw));
+      // Same level, same data: within 15 % of zlib's size.
+      CHECK(std::abs(double(bytes_a.size()) - double(bytes_b.size())) <= 0.15 * bytes_b.size());
     }
   }
   H5Fclose(file);
