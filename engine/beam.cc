@@ -424,6 +424,14 @@ __attribute__((target("avx2"))) void BeamPassAvx2(const Model& m, const BodyStat
   BeamPass<lanes::D4>(m, y, base, dt, next, ws, commit);
 }
 
+// Same code with AVX-512VL's 32 vector registers (fewer spills in the
+// kernel); still D4 lanes, so still the same numbers.
+__attribute__((target("avx2,avx512f,avx512vl"))) void BeamPassAvx512(
+    const Model& m, const BodyStates& y, const Histories& base, double dt, Histories& next,
+    Workspace& ws, bool commit) {
+  BeamPass<lanes::D4>(m, y, base, dt, next, ws, commit);
+}
+
 void BeamPassSse2(const Model& m, const BodyStates& y, const Histories& base, double dt,
                   Histories& next, Workspace& ws, bool commit) {
   BeamPass<lanes::D4>(m, y, base, dt, next, ws, commit);
@@ -478,12 +486,17 @@ double BeamLinearEnergy(const Model& m, int b, const BeamVec& q) {
 void ComputeBeamForces(const Model& m, const BodyStates& y, const Histories& base, double dt,
                        Histories& next, Workspace& ws, Evaluation eval,
                        BeamBatching batching) {
-  // Four beams per AVX register where the CPU has AVX2, two SSE2 halves
-  // otherwise; the same numbers either way (lanes.h).
+  // Four beams per AVX register where the CPU has AVX2 (with AVX-512VL's
+  // 32 registers where it has those), two SSE2 halves otherwise; the same
+  // numbers every way (lanes.h).
   const bool commit = eval == Evaluation::kCommit;
-  if (batching == BeamBatching::kAuto)
-    batching = CpuHasAvx2() ? BeamBatching::kAvx2 : BeamBatching::kSse2;
+  if (batching == BeamBatching::kAuto) {
+    batching = CpuHasAvx512vl() ? BeamBatching::kAvx512
+               : CpuHasAvx2()   ? BeamBatching::kAvx2
+                                : BeamBatching::kSse2;
+  }
   switch (batching) {
+    case BeamBatching::kAvx512: BeamPassAvx512(m, y, base, dt, next, ws, commit); break;
     case BeamBatching::kAvx2: BeamPassAvx2(m, y, base, dt, next, ws, commit); break;
     case BeamBatching::kSse2: BeamPassSse2(m, y, base, dt, next, ws, commit); break;
     default: BeamPass<double>(m, y, base, dt, next, ws, commit); break;
@@ -530,6 +543,11 @@ void PackBeamBlocks(Model& m) {
 bool CpuHasAvx2() {
   static const bool avx2 = __builtin_cpu_supports("avx2");
   return avx2;
+}
+
+bool CpuHasAvx512vl() {
+  static const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
+  return avx512;
 }
 
 }  // namespace openkrash

@@ -65,15 +65,16 @@ const char* DirectionName(int d);  // "x", "y", "z", "rx", "ry", "rz"
 // energies and ws's per-beam outputs unwritten (see Evaluation).
 //
 // Linear beams go through the kernel (beam_kernel.h) four at a time; which
-// instructions do it is `batching` (kAuto: AVX2 where the CPU has it, else
-// SSE2). Every choice gives the same numbers for a model of linear beams;
-// tests use the others to show it.
-enum class BeamBatching { kAuto, kOneByOne, kSse2, kAvx2 };
+// instructions do it is `batching` (kAuto: AVX-512VL, else AVX2, else
+// SSE2, as the CPU allows). Every choice gives the same numbers; tests use
+// the explicit ones to show it (a choice the CPU lacks must not be asked).
+enum class BeamBatching { kAuto, kOneByOne, kSse2, kAvx2, kAvx512 };
 void ComputeBeamForces(const Model& model, const BodyStates& y, const Histories& base,
                        double dt, Histories& next, Workspace& ws,
                        Evaluation eval = Evaluation::kCommit,
                        BeamBatching batching = BeamBatching::kAuto);
 bool CpuHasAvx2();
+bool CpuHasAvx512vl();
 
 // Fills model.beam_blocks and beam_nonlinear_ids from the compiled beams.
 void PackBeamBlocks(Model& model);

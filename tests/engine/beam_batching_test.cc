@@ -1,9 +1,9 @@
 // The beam kernel runs linear beams four at a time (beam_kernel.h, lanes.h).
-// Batching must change speed only: one beam at a time, SSE2 pairs and AVX2
-// quads give the same loads, histories and energies bit for bit, also for
-// lanes that leave the batch for scalar code (large end rotations past the
-// rotation-log series, a chord opposite the mean end frame) and for a last
-// block with fewer than four beams.
+// Batching must change speed only: one beam at a time, SSE2 pairs, AVX2
+// quads and AVX-512VL registers give the same loads, histories and energies
+// bit for bit, also for lanes that leave the batch for scalar code (large
+// end rotations past the rotation-log series, a chord opposite the mean end
+// frame) and for a last block with fewer than four beams.
 #include <catch2/catch.hpp>
 #include <cstring>
 #include <random>
@@ -123,6 +123,10 @@ TEST_CASE("batched linear beams give the same numbers as one beam at a time", "[
     SECTION("AVX2") {
       if (!CpuHasAvx2()) WARN("this CPU has no AVX2: AVX2 path not checked");
       else RequireSame(m, one, Run(m, st, BeamBatching::kAvx2, ev));
+    }
+    SECTION("AVX-512") {
+      if (!CpuHasAvx512vl()) WARN("this CPU has no AVX-512VL: AVX-512 path not checked");
+      else RequireSame(m, one, Run(m, st, BeamBatching::kAvx512, ev));
     }
     SECTION("auto") { RequireSame(m, one, Run(m, st, BeamBatching::kAuto, ev)); }
   }
