@@ -253,24 +253,22 @@ hsize_t Product(const std::vector<hsize_t>& dims) {
 // Each of these would cost three to six HDF5 calls (each taking the library's
 // global lock) if made per dataset or attribute; a File makes them once.
 
-hid_t Lcpl(FileState& s, const Where& where) {
-  if (!s.lcpl.valid()) {
-    Handle lcpl(CheckId(H5Pcreate(H5P_LINK_CREATE), where, "H5Pcreate"));
-    Check(H5Pset_char_encoding(lcpl.get(), H5T_CSET_UTF8), where,
-          "cannot set link encoding");
-    s.lcpl = std::move(lcpl);
+// A property list of class `cls` with UTF-8 names, made once into `slot`.
+hid_t Utf8Plist(Handle& slot, hid_t cls, const Where& where, const char* what) {
+  if (!slot.valid()) {
+    Handle plist(CheckId(H5Pcreate(cls), where, "H5Pcreate"));
+    Check(H5Pset_char_encoding(plist.get(), H5T_CSET_UTF8), where, what);
+    slot = std::move(plist);
   }
-  return s.lcpl.get();
+  return slot.get();
+}
+
+hid_t Lcpl(FileState& s, const Where& where) {
+  return Utf8Plist(s.lcpl, H5P_LINK_CREATE, where, "cannot set link encoding");
 }
 
 hid_t Acpl(FileState& s, const Where& where) {
-  if (!s.acpl.valid()) {
-    Handle acpl(CheckId(H5Pcreate(H5P_ATTRIBUTE_CREATE), where, "H5Pcreate"));
-    Check(H5Pset_char_encoding(acpl.get(), H5T_CSET_UTF8), where,
-          "cannot set attribute name encoding");
-    s.acpl = std::move(acpl);
-  }
-  return s.acpl.get();
+  return Utf8Plist(s.acpl, H5P_ATTRIBUTE_CREATE, where, "cannot set attribute name encoding");
 }
 
 hid_t VlenString(FileState& s, const Where& where) {
