@@ -76,6 +76,8 @@ struct FileState {
   Handle vlen_string;   // variable-length UTF-8 string
   Handle scalar_space;  // H5S_SCALAR
   Handle no_chunk_cache_dapl;
+  Handle plain_dcpl;    // no filters, no timestamps
+  Handle gcpl;          // groups without timestamps
   std::vector<std::pair<std::vector<hsize_t>, Handle>> compressed_dcpls;  // by chunk shape
 };
 
@@ -220,6 +222,14 @@ std::vector<hsize_t> ChunkDims(const std::vector<hsize_t>& dims,
   return chunk;
 }
 
+// Objects are created without HDF5's access/modification/change/birth
+// times in their headers: those are the only bytes that made two runs of
+// the same case differ, and nobody reads them (the run's own provenance is
+// in its attributes). Same input, same file, byte for byte.
+void NoTimestamps(hid_t ocpl, const Where& where) {
+  Check(H5Pset_obj_track_times(ocpl, 0), where, "cannot turn off object timestamps");
+}
+
 // Chunked, shuffled, deflated dataset creation properties.
 Handle CompressedDcpl(const std::vector<hsize_t>& chunk, const Where& where) {
   if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) <= 0) {
@@ -230,6 +240,7 @@ Handle CompressedDcpl(const std::vector<hsize_t>& chunk, const Where& where) {
         where, "cannot set chunking");
   Check(H5Pset_shuffle(dcpl.get()), where, "cannot set shuffle");
   Check(H5Pset_deflate(dcpl.get(), kDeflateLevel), where, "cannot set deflate");
+  NoTimestamps(dcpl.get(), where);
   return dcpl;
 }
 
@@ -292,6 +303,16 @@ hid_t NoChunkCacheDapl(FileState& s, const Where& where) {
     s.no_chunk_cache_dapl = std::move(dapl);
   }
   return s.no_chunk_cache_dapl.get();
+}
+
+// Creation properties without timestamps (NoTimestamps), made once.
+hid_t PlainCreation(Handle& slot, hid_t cls, const Where& where) {
+  if (!slot.valid()) {
+    Handle plist(CheckId(H5Pcreate(cls), where, "H5Pcreate"));
+    NoTimestamps(plist.get(), where);
+    slot = std::move(plist);
+  }
+  return slot.get();
 }
 
 hid_t CompressedDcpl(FileState& s, const std::vector<hsize_t>& chunk,
@@ -398,7 +419,8 @@ hid_t CachedGroup(FileState& s, const std::string& p, bool create) {
       }
     } else if (create) {
       group.reset(CheckId(H5Gcreate2(parent, name.c_str(), Lcpl(s, where),
-                                     H5P_DEFAULT, H5P_DEFAULT),
+                                     PlainCreation(s.gcpl, H5P_GROUP_CREATE, where),
+                                     H5P_DEFAULT),
                           where, "cannot create group"));
     } else {
       return -1;
@@ -844,6 +866,13 @@ File::~File() {
 
 namespace {
 
+// The root group, like every object, without timestamps.
+Handle FileCreation(const Where& where) {
+  Handle fcpl(CheckId(H5Pcreate(H5P_FILE_CREATE), where, "H5Pcreate"));
+  NoTimestamps(fcpl.get(), where);
+  return fcpl;
+}
+
 Handle FileAccess(const Where& where, H5F_libver_t high) {
   Handle fapl(CheckId(H5Pcreate(H5P_FILE_ACCESS), where, "H5Pcreate"));
   Check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, high), where,
@@ -861,6 +890,8 @@ void ReleaseCached(FileState& s) {
   s.vlen_string.reset();
   s.scalar_space.reset();
   s.no_chunk_cache_dapl.reset();
+  s.plain_dcpl.reset();
+  s.gcpl.reset();
 }
 
 // A clearer message than HDF5's when the file is not there at all.
@@ -879,7 +910,7 @@ File File::Create(const std::string& path) {
   Handle fapl = FileAccess(where, H5F_LIBVER_V18);
   auto state = std::make_shared<FileState>();
   state->file.reset(CheckId(
-      H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), where,
+      H5Fcreate(path.c_str(), H5F_ACC_TRUNC, FileCreation(where).get(), fapl.get()), where,
       "cannot create file"));
   state->path = path;
   state->writable = true;
@@ -930,7 +961,7 @@ File File::CreateInMemory(const std::string& name, size_t size_hint) {
   Check(H5Pset_file_image_callbacks(fapl.get(), &callbacks), where,
         "cannot set the file image callbacks");
   state->file.reset(CheckId(
-      H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), where,
+      H5Fcreate(name.c_str(), H5F_ACC_TRUNC, FileCreation(where).get(), fapl.get()), where,
       "cannot create file in memory"));
   state->path = name;
   state->writable = true;
@@ -1203,6 +1234,7 @@ Handle CreateDataset(FileState& s, const std::string& p, hid_t type,
   if (p == "/") Fail(where, "already exists", false);
   const auto [parent_path, name] = SplitParent(p);
   const hid_t parent = CachedGroup(s, parent_path, /*create=*/true);
+  if (dcpl == H5P_DEFAULT) dcpl = PlainCreation(s.plain_dcpl, H5P_DATASET_CREATE, where);
   const hid_t id = H5Dcreate2(parent, name.c_str(), type, space, Lcpl(s, where),
                               dcpl, dapl);
   if (id < 0) {

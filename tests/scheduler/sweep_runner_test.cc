@@ -196,11 +196,14 @@ TEST_CASE("a case whose model does not compile is recorded as invalid and the ot
   CHECK(again.ExitStatus() == 3);
 }
 
-TEST_CASE("case files are bit-identical at -j 1 and -j 2", "[sweep][determinism]") {
+TEST_CASE("case files are bit-identical at -j 1 and -j 2, datasets and whole files", "[sweep][determinism]") {
   const fs::path dir = Scratch("determinism");
   const std::string sweep =
       WriteSweep(dir, R"("vertical_velocity": {"values": [4, 7, 10]}, "/springs/pad/stiffness": {"values": [5e5, 2e6]})");
   Sweep(sweep, dir / "j1", 1);
+  // HDF5 object timestamps have one-second resolution: a second apart, the
+  // whole-file comparison below would see them if they were written.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
   Sweep(sweep, dir / "j2", 2);
   const std::optional<Manifest> m = ReadManifest((dir / "j1").string());
   REQUIRE(m);
@@ -229,6 +232,14 @@ TEST_CASE("case files are bit-identical at -j 1 and -j 2", "[sweep][determinism]
       const double x = a.ReadAttrDouble("/summary", attr), y = b.ReadAttrDouble("/summary", attr);
       CHECK(std::memcmp(&x, &y, sizeof x) == 0);
     }
+    // And the files themselves: no timestamps or other run-dependent bytes.
+    auto bytes = [](const std::string& path) {
+      std::ifstream in(path, std::ios::binary);
+      return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    const std::string fa = bytes(CaseRunPath((dir / "j1").string(), c.id));
+    CHECK(fa.size() > 10000);
+    CHECK(fa == bytes(CaseRunPath((dir / "j2").string(), c.id)));
   }
   CHECK(compared > 6 * 10);
 }
