@@ -46,6 +46,8 @@ class Compiler {
     CompileAuxiliary(spec_, m_, d_);
     if (!d_.empty()) throw InputError(spec_.file, d_);
     PackBeamBlocks(m_);
+    m_.mass_inv_m.resize(m_.nmass);
+    for (int i = 0; i < m_.nmass; ++i) m_.mass_inv_m[i] = 1.0 / m_.mass_m[i];
     EstimateStableStep(m_);
     if (m_.dt > m_.dt_stable) {
       m_.warnings.push_back("run.dt = " + Num(m_.dt) + " s exceeds the stable estimate " +

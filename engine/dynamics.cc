@@ -75,7 +75,7 @@ void ComputeAccelerations(const Model& m, double t, const BodyStates& y,
       continue;
     }
     power += m.mass_lift_W[i].dot(y.v_W[i]);
-    f.a_W[i] = (ws.force_W[i] + m.mass_lift_W[i]) / m.mass_m[i] + g_W;
+    f.a_W[i] = m.mass_inv_m[i] * (ws.force_W[i] + m.mass_lift_W[i]) + g_W;
     const Vec3 M_B = ws.R_WB[i].transpose() * ws.torque_W[i];
     const Vec3& w = y.w_B[i];
     f.dw_B[i] = m.mass_Iinv[i] * (M_B - w.cross(m.mass_I[i] * w));

@@ -63,6 +63,7 @@ struct Model {
   int nmass = 0;
   std::vector<std::string> mass_id;
   std::vector<double> mass_m;          // mass
+  std::vector<double> mass_inv_m;      // 1 / mass (Newton multiplies: no division per step)
   std::vector<Mat3> mass_I;            // inertia tensor, body axes
   std::vector<Mat3> mass_Iinv;
   std::vector<MassKind> mass_kind;

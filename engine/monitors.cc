@@ -71,7 +71,11 @@ void Monitors::Init(const Model& m, const State& s) {
     accel_B[i] = s.y.q_WB[i].toRotationMatrix().transpose() * (s.f.a_W[i] - g_W);
   peak_accel_g.assign(n, 0.0);
   peak_accel_t.assign(n, 0.0);
-  for (int i = 0; i < n; ++i) peak_accel_g[i] = accel_B[i].norm() / m.g_unit;
+  peak_accel2.assign(n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    peak_accel2[i] = accel_B[i].squaredNorm();
+    peak_accel_g[i] = std::sqrt(peak_accel2[i]) / m.g_unit;
+  }
 
   // Lag filters start at rest on the first reading.
   const double tau = LagTau(m);
@@ -84,6 +88,7 @@ void Monitors::Init(const Model& m, const State& s) {
     }
   accel_lag_B = accel_B;
   peak_lag_g = peak_accel_g;
+  peak_lag2 = peak_accel2;
   peak_lag_t.assign(n, 0.0);
 
   // Recorded masses: from CompileAuxiliary, or by role when it did not run.
@@ -207,11 +212,21 @@ void Monitors::Update(const Model& m, const State& s, const Workspace& ws) {
   for (int i = 0; i < m.nmass; ++i) {
     // Accelerometer: specific force (kinematic minus gravity), body axes.
     accel_B[i] = ws.R_WB[i].transpose() * (s.f.a_W[i] - g_W);
-    const double ag = accel_B[i].norm() / m.g_unit;
-    if (ag > peak_accel_g[i]) peak_accel_g[i] = ag, peak_accel_t[i] = s.t;
+    // Peaks compared squared against the peak in the model's units; the
+    // root and the conversion to g only when a peak rises.
+    const double a2 = accel_B[i].squaredNorm();
+    if (a2 > peak_accel2[i]) {
+      peak_accel2[i] = a2;
+      peak_accel_g[i] = std::sqrt(a2) / m.g_unit;
+      peak_accel_t[i] = s.t;
+    }
     for (int a = 0; a < 3; ++a) accel_lag_B[i][a] = lag[3 * i + a].Step(accel_B[i][a], dt);
-    const double lg = accel_lag_B[i].norm() / m.g_unit;
-    if (lg > peak_lag_g[i]) peak_lag_g[i] = lg, peak_lag_t[i] = s.t;
+    const double l2 = accel_lag_B[i].squaredNorm();
+    if (l2 > peak_lag2[i]) {
+      peak_lag2[i] = l2;
+      peak_lag_g[i] = std::sqrt(l2) / m.g_unit;
+      peak_lag_t[i] = s.t;
+    }
     const int slot = mass_record[i];
     if (record && slot >= 0)
       for (int a = 0; a < 3; ++a) hist[(slot * 3 + a) * hist_cap + hist_n] = accel_B[i][a];

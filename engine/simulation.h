@@ -78,11 +78,13 @@ class Monitors {
   // running peaks of its magnitude in g with time.
   std::vector<Vec3> accel_B;
   std::vector<double> peak_accel_g, peak_accel_t;
+  std::vector<double> peak_accel2;  // the same peak, squared, model units
   // Online first-order lag filter of the reading (3 per mass), its value and
   // the peak of its magnitude.
   std::vector<LagFilter> lag;
   std::vector<Vec3> accel_lag_B;
   std::vector<double> peak_lag_g, peak_lag_t;
+  std::vector<double> peak_lag2;
 
   // --- full-rate accelerometer histories for the CFC filter ---
   // Slots for the recorded masses (floor, seat, occupant masses):
