@@ -271,11 +271,11 @@ inline void AddNodeLoads(const Model& m, int b, const Vec3& F_j, const Vec3& M_a
 
 // The lanes [first, first + count) of a block of linear beams through the
 // kernel: all four at once as D4, or one (count = 1) as double.
-template <class T>
+template <class T, bool kCommit>
 OPENKRASH_LANE_INLINE void LinearBlock(const Model& m, const Model::BeamBlock& blk, int first,
                                        int count, const BodyStates& y,
                                        const std::vector<BeamState>& base, double dt,
-                                       std::vector<BeamState>& next, Workspace& ws, bool commit) {
+                                       std::vector<BeamState>& next, Workspace& ws) {
   constexpr int W = lanes::Width<T>::value;
   LaneIO<T> io;
   if constexpr (W == 1) io.l = first;
@@ -295,14 +295,14 @@ OPENKRASH_LANE_INLINE void LinearBlock(const Model& m, const Model::BeamBlock& b
   bk::Pose<T> p;
   bk::BeamPoseT(in, p);
   bk::LinearLoads<T> out;
-  bk::LinearLoadsT(p, li, out);
+  bk::LinearLoadsT<T, kCommit>(p, li, out);
   for (int l = 0; l < count; ++l) {
     const int b = blk.beam[first + l];
     AddNodeLoads(m, b, Get(out.F_j, l), Get(out.M_a, l), Get(out.M_b, l), ws);
     // A trial evaluation's histories are thrown away (the integrator
     // evaluates again at the state it commits), so only a committing one
     // books the state the next step starts from, energies and outputs.
-    if (!commit) continue;
+    if constexpr (!kCommit) continue;
     const BeamState& s0 = base[b];
     BeamState& s1 = next[b];
     BeamVec& gt = ws.beam_g_total[b];
@@ -402,20 +402,26 @@ void NonlinearBeam(const Model& m, int b, const BodyStates& y, const Histories& 
 // All beams: the linear ones block by block, then the nonlinear ones, each
 // in model order. The order of the load sums is fixed by the model, so
 // results do not depend on the CPU or on how the blocks are run.
-template <class T>
-OPENKRASH_LANE_INLINE void BeamPass(const Model& m, const BodyStates& y,
-                                    const Histories& h0, double dt, Histories& h1, Workspace& ws,
-                                    bool commit) {
+template <class T, bool kCommit>
+OPENKRASH_LANE_INLINE void BeamPassAs(const Model& m, const BodyStates& y,
+                                      const Histories& h0, double dt, Histories& h1, Workspace& ws) {
   const std::vector<BeamState>& base = h0.beams;
   std::vector<BeamState>& next = h1.beams;
   for (const Model::BeamBlock& blk : m.beam_blocks) {
     if constexpr (lanes::Width<T>::value == 1) {
-      for (int l = 0; l < blk.n; ++l) LinearBlock<T>(m, blk, l, 1, y, base, dt, next, ws, commit);
+      for (int l = 0; l < blk.n; ++l) LinearBlock<T, kCommit>(m, blk, l, 1, y, base, dt, next, ws);
     } else {
-      LinearBlock<T>(m, blk, 0, blk.n, y, base, dt, next, ws, commit);
+      LinearBlock<T, kCommit>(m, blk, 0, blk.n, y, base, dt, next, ws);
     }
   }
   for (int b : m.beam_nonlinear_ids) NonlinearBeam(m, b, y, h0, h1, dt, ws);
+}
+
+template <class T>
+OPENKRASH_LANE_INLINE void BeamPass(const Model& m, const BodyStates& y, const Histories& h0,
+                                    double dt, Histories& h1, Workspace& ws, bool commit) {
+  if (commit) BeamPassAs<T, true>(m, y, h0, dt, h1, ws);
+  else BeamPassAs<T, false>(m, y, h0, dt, h1, ws);
 }
 
 __attribute__((target("avx2"))) void BeamPassAvx2(const Model& m, const BodyStates& y,

@@ -237,7 +237,9 @@ struct LinearLoads {
   T dW, P;              // ½(g0 + g)·Δq and damping power gd·q̇
 };
 
-template <class T>
+// kEnergy: also the work terms dW and P (a committed evaluation needs
+// them; a trial one does not).
+template <class T, bool kEnergy = true>
 OPENKRASH_LANE_INLINE void LinearLoadsT(const Pose<T>& p, const LinearInput<T>& in,
                                         LinearLoads<T>& out) {
   T dq[7];
@@ -265,14 +267,16 @@ OPENKRASH_LANE_INLINE void LinearLoadsT(const Pose<T>& p, const LinearInput<T>& 
   gd[3] = in.cd[3] * (in.kz[0] * qd[3] + in.kz[1] * qd[6]);
   gd[6] = in.cd[3] * (in.kz[1] * qd[3] + in.kz[2] * qd[6]);
   // Energies: trapezoid on the generalised work.
-  T dW = 0.5 * (in.g0[0] + g[0]) * dq[0];
-  T P = gd[0] * qd[0];
-  for (int k = 1; k < 7; ++k) {
-    dW += 0.5 * (in.g0[k] + g[k]) * dq[k];
-    P += gd[k] * qd[k];
+  if constexpr (kEnergy) {
+    T dW = 0.5 * (in.g0[0] + g[0]) * dq[0];
+    T P = gd[0] * qd[0];
+    for (int k = 1; k < 7; ++k) {
+      dW += 0.5 * (in.g0[k] + g[k]) * dq[k];
+      P += gd[k] * qd[k];
+    }
+    out.dW = dW;
+    out.P = P;
   }
-  out.dW = dW;
-  out.P = P;
   // Node loads by virtual work (beam.h).
   const V3<T> Mi = Mul(p.R_WE, V3<T>{g[1] + gd[1], g[2] + gd[2], g[3] + gd[3]});
   const V3<T> Mj = Mul(p.R_WE, V3<T>{g[4] + gd[4], g[5] + gd[5], g[6] + gd[6]});
