@@ -309,8 +309,7 @@ OPENKRASH_LANE_INLINE void LinearBlock(const Model& m, const Model::BeamBlock& b
     for (int k = 0; k < kBeamQ; ++k) {
       s1.q[k] = lanes::At(p.q[k], l);
       s1.g[k] = lanes::At(out.g[k], l);
-      s1.g_damp[k] = lanes::At(out.gd[k], l);
-      gt[k] = s1.g[k] + s1.g_damp[k];
+      gt[k] = s1.g[k] + lanes::At(out.gd[k], l);
     }
     const double P = lanes::At(out.P, l);
     s1.strain_work = s0.strain_work + lanes::At(out.dW, l);
@@ -359,7 +358,6 @@ void NonlinearBeam(const Model& m, int b, const BodyStates& y, const Histories& 
     s1.ruptured_at = ws.time;
     s1.q = q;
     s1.g = BeamVec{};
-    s1.g_damp = BeamVec{};
     s1.damping_power = 0;
     ws.beam_g_total[b] = BeamVec{};
     ws.beam_length[b] = L;
@@ -389,7 +387,6 @@ void NonlinearBeam(const Model& m, int b, const BodyStates& y, const Histories& 
   for (int k = 0; k < kBeamQ; ++k) dW += 0.5 * (s0.g[k] + g[k]) * dq[k];
   s1.q = q;
   s1.g = g;
-  for (int k = 0; k < kBeamQ; ++k) s1.g_damp[k] = out.gd[k];
   s1.strain_work = s0.strain_work + dW;
   s1.damping_work = s0.damping_work + 0.5 * (s0.damping_power + out.P) * dt;
   s1.damping_power = out.P;

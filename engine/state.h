@@ -42,9 +42,8 @@ struct BodyRates {
 struct BeamState {
   BeamVec q{};        // generalised coordinates at the last commit
   BeamVec g{};        // elastic generalised forces at the last commit
-  BeamVec g_damp{};   // damping generalised forces at the last commit
   double strain_work = 0;   // ∫ g·dq: stored + absorbed (SE)
-  double damping_work = 0;  // ∫ g_damp·q̇ dt (DE)
+  double damping_work = 0;  // ∫ g_damp·q̇ dt (DE); g_damp itself is output only (ws.beam_g_total)
   double damping_power = 0; // at the last commit, for the trapezoid
   bool ruptured = false;
   double ruptured_at = -1;

@@ -7,7 +7,9 @@ file(GLOB ENGINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*_te
 add_executable(engine_tests main.cc ${ENGINE_TESTS})
 target_link_libraries(engine_tests PRIVATE openkrash_engine Catch2::Catch2)
 target_compile_definitions(engine_tests PRIVATE OPENKRASH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-catch_discover_tests(engine_tests TEST_PREFIX "engine: ")
+# -w NoTests: an entry whose name matches no test case fails instead of
+# passing empty (a name CMake splits, e.g. with "[", would otherwise hide tests).
+catch_discover_tests(engine_tests TEST_PREFIX "engine: " EXTRA_ARGS -w NoTests)
 
 file(GLOB SCHED_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scheduler/*_test.cc)
 if(SCHED_TESTS)
@@ -16,7 +18,7 @@ if(SCHED_TESTS)
   target_compile_definitions(scheduler_tests PRIVATE OPENKRASH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     OPENKRASH_BINARY="$<TARGET_FILE:openkrash>")
   add_dependencies(scheduler_tests openkrash)
-  catch_discover_tests(scheduler_tests TEST_PREFIX "scheduler: ")
+  catch_discover_tests(scheduler_tests TEST_PREFIX "scheduler: " EXTRA_ARGS -w NoTests)
 endif()
 
 # Python checks (schemas, h5py round trips) use Debian's python3 with its

@@ -240,7 +240,7 @@ TEST_CASE("a hexahedron of 8 nodes on two plates pushed together loses the volum
   CHECK(r.Metric("volume_loss_max") == Approx(0.4).epsilon(1e-9));
 }
 
-TEST_CASE("a watched mass driven into a cabin box reports its depth and time; a mass outside "
+TEST_CASE("a watched mass driven into a cabin box reports its depth and time, and a mass outside "
           "reports 0",
           "[auxiliary][volume]") {
   ModelSpec s = Spec(0.5, 1e-3);

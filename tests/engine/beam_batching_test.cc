@@ -78,7 +78,6 @@ void RequireSame(const Model& m, const Eval& a, const Eval& b) {
     INFO("beam " << k);
     CHECK(Same(a.h.beams[k].q, b.h.beams[k].q));
     CHECK(Same(a.h.beams[k].g, b.h.beams[k].g));
-    CHECK(Same(a.h.beams[k].g_damp, b.h.beams[k].g_damp));
     CHECK(a.h.beams[k].strain_work == b.h.beams[k].strain_work);
     CHECK(a.h.beams[k].damping_work == b.h.beams[k].damping_work);
     CHECK(Same(a.ws.beam_g_total[k], b.ws.beam_g_total[k]));

@@ -441,7 +441,7 @@ TEST_CASE("negative friction is reported, on a spring and on the ground", "[grou
   ExpectErrorAt(g.s, "/ground/friction");
 }
 
-TEST_CASE("a ground slope outside [0, 90) degrees is reported at /ground/slope_deg",
+TEST_CASE("a ground slope below 0 or at or above 90 degrees is reported at /ground/slope_deg",
           "[ground][input]") {
   const double slope = GENERATE(-5.0, 90.0, 120.0);
   CAPTURE(slope);

@@ -87,7 +87,7 @@ TEST_CASE("verlet holds oscillator energy to O((w dt)^2) with no secular loss", 
   CHECK(worst < 0.1 * 0.1 / 4 * 1.2);  // shadow-energy bound (w dt)^2 / 4
 }
 
-TEST_CASE("krash is stable below w dt = 1.5 and diverges above it; verlet's limit is 2",
+TEST_CASE("krash is stable below w dt = 1.5 and diverges above it, and verlet's limit is 2",
           "[integrator]") {
   auto status = [](double wdt, const char* integ) {
     Model m = Oscillator(wdt, 40, integ);

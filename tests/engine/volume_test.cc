@@ -60,7 +60,7 @@ TEST_CASE("the unit cube has volume 1 and its centre lies 0.5 inside",
   CHECK(PenetrationDepth(Kind::kHexahedron, c, {-0.01, 0.5, 0.5}) == 0.0);
 }
 
-TEST_CASE("a translated, rotated and sheared hexahedron keeps its volume; "
+TEST_CASE("a translated, rotated and sheared hexahedron keeps its volume, and "
           "a scaled one scales by the determinant",
           "[volume]") {
   const auto cube = UnitCube();
@@ -174,7 +174,7 @@ TEST_CASE("the convex hull of the cube's corners plus interior, face and "
 }
 
 TEST_CASE("the hull of n points on a sphere is a closed triangulation whose "
-          "volume deficit from 4/3 pi falls as 1/n; four corners give the "
+          "volume deficit from 4/3 pi falls as 1/n, and four corners give the "
           "tetrahedron",
           "[volume]") {
   // Fibonacci sphere: every point is a hull vertex, so F = 2 n - 4 (Euler),

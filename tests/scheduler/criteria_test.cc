@@ -9,7 +9,7 @@ namespace {
 
 Criteria Parse(const char* text) { return CriteriaFromJson(nlohmann::json::parse(text)); }
 
-TEST_CASE("hic_max reads hic36_max; metric criteria read dotted names and may be min or max", "[criteria]") {
+TEST_CASE("hic_max reads hic36_max, and metric criteria read dotted names and may be min or max", "[criteria]") {
   const std::vector<Criterion> c = CriteriaList(Parse(R"({"dri_max": 19, "hic_max": 1000, "floor_g_max": 30,
       "volume_loss_max": 0.15, "metrics": [{"metric": "hic15_max", "max": 700},
       {"metric": "masses/block/peak_accel_g", "min": 2, "max": 40}]})"));
