@@ -177,16 +177,17 @@ enum BlockField : int {
 };
 static_assert(kBlockFields == std::tuple_size_v<decltype(Model::BeamBlock::c)>);
 
-// Reads lane values: a D4 takes all four lanes, a double takes lane l.
-// Building a D4 from four scalars in registers (not stores then a vector
-// load) keeps store forwarding out of the gathers.
+// Reads a block's constants: a D4 takes all four lanes, a double lane l.
+// Per-lane data from elsewhere comes through lanes::Gather.
 template <class T>
 struct LaneIO;
 template <>
 struct LaneIO<double> {
   int l = 0;
   OPENKRASH_LANE_INLINE double Block(const std::array<double, 4>& a) const { return a[l]; }
-  OPENKRASH_LANE_INLINE double Gather(const double* const* p, int o) const { return p[0][o]; }
+  OPENKRASH_LANE_INLINE double Gather(const double* const* p, int o) const {
+    return lanes::Gather<double>(p, o);
+  }
 };
 template <>
 struct LaneIO<lanes::D4> {
@@ -196,7 +197,7 @@ struct LaneIO<lanes::D4> {
     return v;
   }
   OPENKRASH_LANE_INLINE lanes::D4 Gather(const double* const* p, int o) const {
-    return lanes::D4{p[0][o], p[1][o], p[2][o], p[3][o]};
+    return lanes::Gather<lanes::D4>(p, o);
   }
 };
 
@@ -494,9 +495,9 @@ void ComputeBeamForces(const Model& m, const BodyStates& y, const Histories& bas
   // numbers every way (lanes.h).
   const bool commit = eval == Evaluation::kCommit;
   if (batching == BeamBatching::kAuto) {
-    batching = CpuHasAvx512vl() ? BeamBatching::kAvx512
-               : CpuHasAvx2()   ? BeamBatching::kAvx2
-                                : BeamBatching::kSse2;
+    batching = lanes::CpuHasAvx512vl() ? BeamBatching::kAvx512
+               : lanes::CpuHasAvx2()   ? BeamBatching::kAvx2
+                                       : BeamBatching::kSse2;
   }
   switch (batching) {
     case BeamBatching::kAvx512: BeamPassAvx512(m, y, base, dt, next, ws, commit); break;
@@ -543,14 +544,5 @@ void PackBeamBlocks(Model& m) {
   }
 }
 
-bool CpuHasAvx2() {
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  return avx2;
-}
-
-bool CpuHasAvx512vl() {
-  static const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
-  return avx512;
-}
 
 }  // namespace openkrash

@@ -67,14 +67,13 @@ const char* DirectionName(int d);  // "x", "y", "z", "rx", "ry", "rz"
 // Linear beams go through the kernel (beam_kernel.h) four at a time; which
 // instructions do it is `batching` (kAuto: AVX-512VL, else AVX2, else
 // SSE2, as the CPU allows). Every choice gives the same numbers; tests use
-// the explicit ones to show it (a choice the CPU lacks must not be asked).
+// the explicit ones to show it (a choice the CPU lacks, see
+// lanes::CpuHasAvx2 / CpuHasAvx512vl, must not be asked).
 enum class BeamBatching { kAuto, kOneByOne, kSse2, kAvx2, kAvx512 };
 void ComputeBeamForces(const Model& model, const BodyStates& y, const Histories& base,
                        double dt, Histories& next, Workspace& ws,
                        Evaluation eval = Evaluation::kCommit,
                        BeamBatching batching = BeamBatching::kAuto);
-bool CpuHasAvx2();
-bool CpuHasAvx512vl();
 
 // Fills model.beam_blocks and beam_nonlinear_ids from the compiled beams.
 void PackBeamBlocks(Model& model);

@@ -12,6 +12,7 @@
 // and the large-angle rotation log, go to scalar code per lane, through
 // the same formulas, so a batch result equals the one-beam result bit for
 // bit.
+#include "engine/lane_vec.h"
 #include "engine/lanes.h"
 #include "engine/math.h"
 
@@ -24,70 +25,9 @@ using lanes::Sqrt;
 using lanes::Bc;
 using lanes::Where;
 
-template <class T>
-struct V3 {
-  T x, y, z;
-};
-template <class T>
-OPENKRASH_LANE_INLINE V3<T> operator+(const V3<T>& a, const V3<T>& b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-template <class T>
-OPENKRASH_LANE_INLINE V3<T> operator-(const V3<T>& a, const V3<T>& b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-template <class T>
-OPENKRASH_LANE_INLINE V3<T> operator-(const V3<T>& a) {
-  return {-a.x, -a.y, -a.z};
-}
-template <class T>
-OPENKRASH_LANE_INLINE V3<T> Scale(const T& s, const V3<T>& a) {
-  return {s * a.x, s * a.y, s * a.z};
-}
-template <class T>
-OPENKRASH_LANE_INLINE T Dot(const V3<T>& a, const V3<T>& b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-template <class T>
-OPENKRASH_LANE_INLINE V3<T> Cross(const V3<T>& a, const V3<T>& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-
-// Row-major 3×3.
-template <class T>
-struct M3 {
-  T m[9];
-};
-template <class T>
-OPENKRASH_LANE_INLINE V3<T> Mul(const M3<T>& R, const V3<T>& v) {
-  return {R.m[0] * v.x + R.m[1] * v.y + R.m[2] * v.z, R.m[3] * v.x + R.m[4] * v.y + R.m[5] * v.z,
-          R.m[6] * v.x + R.m[7] * v.y + R.m[8] * v.z};
-}
-template <class T>
-OPENKRASH_LANE_INLINE V3<T> MulT(const M3<T>& R, const V3<T>& v) {
-  return {R.m[0] * v.x + R.m[3] * v.y + R.m[6] * v.z, R.m[1] * v.x + R.m[4] * v.y + R.m[7] * v.z,
-          R.m[2] * v.x + R.m[5] * v.y + R.m[8] * v.z};
-}
-
-template <class T>
-struct Q4 {
-  T w, x, y, z;
-};
-template <class T>
-OPENKRASH_LANE_INLINE Q4<T> Mul(const Q4<T>& a, const Q4<T>& b) {
-  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z,
-          a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
-          a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
-}
-// conj(a) · b: b seen from frame a.
-template <class T>
-OPENKRASH_LANE_INLINE Q4<T> ConjMul(const Q4<T>& a, const Q4<T>& b) {
-  return {a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z,
-          a.w * b.x - a.x * b.w - a.y * b.z + a.z * b.y,
-          a.w * b.y + a.x * b.z - a.y * b.w - a.z * b.x,
-          a.w * b.z - a.x * b.y + a.y * b.x - a.z * b.w};
-}
+using lanes::M3;
+using lanes::Q4;
+using lanes::V3;
 
 // Rotation vector of a unit quaternion: QuatLog (math.h), lane by lane.
 // Small angles use its series on all lanes at once; a lane past the
@@ -185,9 +125,7 @@ OPENKRASH_LANE_INLINE void BeamPoseT(const PoseInput<T>& in, Pose<T>& p) {
   const T dij = qi.w * qj.w + qi.x * qj.x + qi.y * qj.y + qi.z * qj.z;
   const T sj = Where(dij < 0, Bc<T>(-1.0), Bc<T>(1.0));
   qj = {sj * qj.w, sj * qj.x, sj * qj.y, sj * qj.z};
-  Q4<T> qm{qi.w + qj.w, qi.x + qj.x, qi.y + qj.y, qi.z + qj.z};
-  const T nm = 1.0 / Sqrt(qm.w * qm.w + qm.x * qm.x + qm.y * qm.y + qm.z * qm.z);
-  qm = {qm.w * nm, qm.x * nm, qm.y * nm, qm.z * nm};
+  const Q4<T> qm = Normalized(Q4<T>{qi.w + qj.w, qi.x + qj.x, qi.y + qj.y, qi.z + qj.z});
   // x axis of the mean frame, and the shortest arc that turns it onto ex.
   const V3<T> xm{1.0 - 2.0 * (qm.y * qm.y + qm.z * qm.z), 2.0 * (qm.x * qm.y + qm.w * qm.z),
                  2.0 * (qm.x * qm.z - qm.w * qm.y)};

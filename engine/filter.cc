@@ -28,15 +28,14 @@ void LagFilter::SetDecay(double dt) {
   cached_dt_ = dt;
   if (tau_ == 0.0) {
     decay_ = 0.0;
-    one_minus_ = 1.0;
     ramp_gain_ = 0.0;  // with E = 0: y1 = x1
     return;
   }
   const double r = dt / tau_;
   decay_ = std::exp(-r);
-  one_minus_ = -std::expm1(-r);
-  // s tau (1 - E) = (x1 - x0) (1 - E)/r keeps its digits when dt << tau.
-  ramp_gain_ = r > 1e-8 ? one_minus_ / r : 1.0 - 0.5 * r;
+  // s tau (1 - E) = (x1 - x0) (1 - E)/r keeps its digits when dt << tau
+  // (1 - E by expm1).
+  ramp_gain_ = r > 1e-8 ? -std::expm1(-r) / r : 1.0 - 0.5 * r;
 }
 
 double LagFilter::StepHeld(double x, double dt) {

@@ -86,7 +86,7 @@ class LagFilter {
   double tau() const { return tau_; }
 
  private:
-  // exp(-dt/tau) and 1 - exp(-dt/tau), cached for the last dt seen.
+  // exp(-dt/tau) and the ramp gain, cached for the last dt seen.
   void UpdateDecay(double dt) {
     if (dt != cached_dt_) SetDecay(dt);
   }
@@ -97,7 +97,6 @@ class LagFilter {
   double x_prev_ = 0.0;
   double cached_dt_ = -1.0;
   double decay_ = 0.0;      // exp(-dt/tau)
-  double one_minus_ = 1.0;  // 1 - exp(-dt/tau), via expm1 for small dt/tau
   double ramp_gain_ = 1.0;  // (1 - exp(-dt/tau)) tau/dt
 };
 

@@ -2,9 +2,8 @@
 
 #include <utility>
 
-#include "engine/beam.h"
-#include "engine/beam_kernel.h"
 #include "engine/dynamics.h"
+#include "engine/lane_vec.h"
 #include "engine/lanes.h"
 
 // Lanes of D4 live only inside always_inline code (lanes.h).
@@ -12,12 +11,6 @@
 
 namespace openkrash {
 namespace {
-
-inline Quat AddQuat(const Quat& q, double h, const Eigen::Vector4d& qdot) {
-  Quat r;
-  r.coeffs() = q.coeffs() + h * qdot;
-  return r;
-}
 
 // After an evaluation into ws.h_trial and `rates`, make it the committed
 // history and accumulate the external work by the trapezoid.
@@ -27,7 +20,6 @@ void Commit(State& s, Workspace& ws, double h) {
   s.external_power = ws.external_power;
 }
 
-namespace bk = beam_kernel;
 using lanes::At;
 using lanes::Bc;
 
@@ -36,67 +28,60 @@ using lanes::Bc;
 // per-mass arithmetic is the same either way (lanes.h), so the tail and a
 // CPU without AVX2 give the numbers a batch would.
 
+// Pointers to the W consecutive elements [i, i + W) of an array of
+// fixed-size Eigen objects, for lanes::Gather.
+template <int W, class E>
+OPENKRASH_LANE_INLINE void Elements(const std::vector<E>& a, int i, const double* (&p)[W]) {
+  for (int l = 0; l < W; ++l) p[l] = a[i + l].data();
+}
+
 template <class T>
-OPENKRASH_LANE_INLINE bk::V3<T> LoadV(const std::vector<Vec3>& a, int i) {
-  if constexpr (lanes::Width<T>::value == 1) {
-    return {a[i].x(), a[i].y(), a[i].z()};
-  } else {
-    return {T{a[i].x(), a[i + 1].x(), a[i + 2].x(), a[i + 3].x()},
-            T{a[i].y(), a[i + 1].y(), a[i + 2].y(), a[i + 3].y()},
-            T{a[i].z(), a[i + 1].z(), a[i + 2].z(), a[i + 3].z()}};
-  }
+OPENKRASH_LANE_INLINE lanes::V3<T> LoadV(const std::vector<Vec3>& a, int i) {
+  const double* p[lanes::Width<T>::value];
+  Elements(a, i, p);
+  return {lanes::Gather<T>(p, 0), lanes::Gather<T>(p, 1), lanes::Gather<T>(p, 2)};
 }
 template <class T>
-OPENKRASH_LANE_INLINE void StoreV(std::vector<Vec3>& a, int i, const bk::V3<T>& v) {
+OPENKRASH_LANE_INLINE void StoreV(std::vector<Vec3>& a, int i, const lanes::V3<T>& v) {
   for (int l = 0; l < lanes::Width<T>::value; ++l) a[i + l] = Vec3(At(v.x, l), At(v.y, l), At(v.z, l));
 }
+// Eigen keeps quaternion (and ws.qdot) coefficients as x, y, z, w.
 template <class T>
-OPENKRASH_LANE_INLINE bk::Q4<T> LoadQ(const std::vector<Quat>& a, int i) {
-  if constexpr (lanes::Width<T>::value == 1) {
-    return {a[i].w(), a[i].x(), a[i].y(), a[i].z()};
-  } else {
-    return {T{a[i].w(), a[i + 1].w(), a[i + 2].w(), a[i + 3].w()},
-            T{a[i].x(), a[i + 1].x(), a[i + 2].x(), a[i + 3].x()},
-            T{a[i].y(), a[i + 1].y(), a[i + 2].y(), a[i + 3].y()},
-            T{a[i].z(), a[i + 1].z(), a[i + 2].z(), a[i + 3].z()}};
-  }
+OPENKRASH_LANE_INLINE lanes::Q4<T> LoadXyzw(const double* const* p) {
+  return {lanes::Gather<T>(p, 3), lanes::Gather<T>(p, 0), lanes::Gather<T>(p, 1),
+          lanes::Gather<T>(p, 2)};
 }
 template <class T>
-OPENKRASH_LANE_INLINE void StoreQ(std::vector<Quat>& a, int i, const bk::Q4<T>& q) {
+OPENKRASH_LANE_INLINE lanes::Q4<T> LoadQ(const std::vector<Quat>& a, int i) {
+  const double* p[lanes::Width<T>::value];
+  for (int l = 0; l < lanes::Width<T>::value; ++l) p[l] = a[i + l].coeffs().data();
+  return LoadXyzw<T>(p);
+}
+template <class T>
+OPENKRASH_LANE_INLINE void StoreQ(std::vector<Quat>& a, int i, const lanes::Q4<T>& q) {
   for (int l = 0; l < lanes::Width<T>::value; ++l) a[i + l] = Quat(At(q.w, l), At(q.x, l), At(q.y, l), At(q.z, l));
 }
-// ws.qdot holds Eigen coefficient order x, y, z, w.
 template <class T>
-OPENKRASH_LANE_INLINE bk::Q4<T> LoadQdot(const std::vector<Eigen::Vector4d>& a, int i) {
-  if constexpr (lanes::Width<T>::value == 1) {
-    return {a[i][3], a[i][0], a[i][1], a[i][2]};
-  } else {
-    return {T{a[i][3], a[i + 1][3], a[i + 2][3], a[i + 3][3]},
-            T{a[i][0], a[i + 1][0], a[i + 2][0], a[i + 3][0]},
-            T{a[i][1], a[i + 1][1], a[i + 2][1], a[i + 3][1]},
-            T{a[i][2], a[i + 1][2], a[i + 2][2], a[i + 3][2]}};
-  }
+OPENKRASH_LANE_INLINE lanes::Q4<T> LoadQdot(const std::vector<Eigen::Vector4d>& a, int i) {
+  const double* p[lanes::Width<T>::value];
+  Elements(a, i, p);
+  return LoadXyzw<T>(p);
 }
 template <class T>
-OPENKRASH_LANE_INLINE void StoreQdot(std::vector<Eigen::Vector4d>& a, int i, const bk::Q4<T>& q) {
+OPENKRASH_LANE_INLINE void StoreQdot(std::vector<Eigen::Vector4d>& a, int i, const lanes::Q4<T>& q) {
   for (int l = 0; l < lanes::Width<T>::value; ++l)
     a[i + l] = Eigen::Vector4d(At(q.x, l), At(q.y, l), At(q.z, l), At(q.w, l));
 }
 
 template <class T>
-OPENKRASH_LANE_INLINE bk::V3<T> Axpy(const bk::V3<T>& y, const T& a, const bk::V3<T>& x) {
-  return y + bk::Scale(a, x);
+OPENKRASH_LANE_INLINE lanes::V3<T> Axpy(const lanes::V3<T>& y, const T& a, const lanes::V3<T>& x) {
+  return y + lanes::Scale(a, x);
 }
 // q̇ = ½ q ⊗ (0, w_B).
 template <class T>
-OPENKRASH_LANE_INLINE bk::Q4<T> QDot(const bk::Q4<T>& q, const bk::V3<T>& w) {
-  const bk::Q4<T> r = bk::Mul(q, bk::Q4<T>{Bc<T>(0.0), w.x, w.y, w.z});
+OPENKRASH_LANE_INLINE lanes::Q4<T> QDot(const lanes::Q4<T>& q, const lanes::V3<T>& w) {
+  const lanes::Q4<T> r = lanes::Mul(q, lanes::Q4<T>{Bc<T>(0.0), w.x, w.y, w.z});
   return {0.5 * r.w, 0.5 * r.x, 0.5 * r.y, 0.5 * r.z};
-}
-template <class T>
-OPENKRASH_LANE_INLINE bk::Q4<T> Normalized(const bk::Q4<T>& q) {
-  const T inv = 1.0 / lanes::Sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
-  return {inv * q.w, inv * q.x, inv * q.y, inv * q.z};
 }
 
 // u_p = u(t - Δt) + 2Δt u̇(t) for masses [i, i + W).
@@ -104,14 +89,14 @@ template <class T>
 OPENKRASH_LANE_INLINE void Predict(int i, double h, const State& s, Workspace& ws) {
   const T h2 = Bc<T>(2 * h);
   BodyStates& yp = ws.y_trial;
-  const bk::Q4<T> qd = QDot(LoadQ<T>(s.y.q_WB, i), LoadV<T>(s.y.w_B, i));
+  const lanes::Q4<T> qd = QDot(LoadQ<T>(s.y.q_WB, i), LoadV<T>(s.y.w_B, i));
   StoreQdot(ws.qdot, i, qd);  // the corrector's u̇(t) for the attitude
   StoreV(yp.p_W, i, Axpy(LoadV<T>(s.y_prev.p_W, i), h2, LoadV<T>(s.y.v_W, i)));
   StoreV(yp.v_W, i, Axpy(LoadV<T>(s.y_prev.v_W, i), h2, LoadV<T>(s.f.a_W, i)));
   StoreV(yp.w_B, i, Axpy(LoadV<T>(s.y_prev.w_B, i), h2, LoadV<T>(s.f.dw_B, i)));
-  const bk::Q4<T> q0 = LoadQ<T>(s.y_prev.q_WB, i);
+  const lanes::Q4<T> q0 = LoadQ<T>(s.y_prev.q_WB, i);
   StoreQ(yp.q_WB, i,
-         Normalized(bk::Q4<T>{q0.w + h2 * qd.w, q0.x + h2 * qd.x, q0.y + h2 * qd.y,
+         Normalized(lanes::Q4<T>{q0.w + h2 * qd.w, q0.x + h2 * qd.x, q0.y + h2 * qd.y,
                               q0.z + h2 * qd.z}));
 }
 
@@ -122,25 +107,25 @@ OPENKRASH_LANE_INLINE void Correct(int i, double h, State& s, const Workspace& w
   const T hh = Bc<T>(0.5 * h);
   const BodyStates& yp = ws.y_trial;
   BodyStates& yn = s.y_prev;
-  auto blend = [](const bk::V3<T>& c, const bk::V3<T>& p) {
-    return bk::Scale(Bc<T>(0.8), c) + bk::Scale(Bc<T>(0.2), p);
+  auto blend = [](const lanes::V3<T>& c, const lanes::V3<T>& p) {
+    return lanes::Scale(Bc<T>(0.8), c) + lanes::Scale(Bc<T>(0.2), p);
   };
-  const bk::V3<T> v = LoadV<T>(s.y.v_W, i);
-  const bk::V3<T> pc = Axpy(LoadV<T>(s.y.p_W, i), hh, LoadV<T>(yp.v_W, i) + v);
-  const bk::V3<T> vc = Axpy(v, hh, LoadV<T>(ws.f_trial.a_W, i) + LoadV<T>(s.f.a_W, i));
-  const bk::V3<T> wc =
+  const lanes::V3<T> v = LoadV<T>(s.y.v_W, i);
+  const lanes::V3<T> pc = Axpy(LoadV<T>(s.y.p_W, i), hh, LoadV<T>(yp.v_W, i) + v);
+  const lanes::V3<T> vc = Axpy(v, hh, LoadV<T>(ws.f_trial.a_W, i) + LoadV<T>(s.f.a_W, i));
+  const lanes::V3<T> wc =
       Axpy(LoadV<T>(s.y.w_B, i), hh, LoadV<T>(ws.f_trial.dw_B, i) + LoadV<T>(s.f.dw_B, i));
-  const bk::Q4<T> qp = LoadQ<T>(yp.q_WB, i);
-  const bk::Q4<T> dp = QDot(qp, LoadV<T>(yp.w_B, i));
-  const bk::Q4<T> d0 = LoadQdot<T>(ws.qdot, i);
-  const bk::Q4<T> q = LoadQ<T>(s.y.q_WB, i);
-  const bk::Q4<T> qc{q.w + hh * (dp.w + d0.w), q.x + hh * (dp.x + d0.x), q.y + hh * (dp.y + d0.y),
+  const lanes::Q4<T> qp = LoadQ<T>(yp.q_WB, i);
+  const lanes::Q4<T> dp = QDot(qp, LoadV<T>(yp.w_B, i));
+  const lanes::Q4<T> d0 = LoadQdot<T>(ws.qdot, i);
+  const lanes::Q4<T> q = LoadQ<T>(s.y.q_WB, i);
+  const lanes::Q4<T> qc{q.w + hh * (dp.w + d0.w), q.x + hh * (dp.x + d0.x), q.y + hh * (dp.y + d0.y),
                      q.z + hh * (dp.z + d0.z)};
   StoreV(yn.p_W, i, blend(pc, LoadV<T>(yp.p_W, i)));
   StoreV(yn.v_W, i, blend(vc, LoadV<T>(yp.v_W, i)));
   StoreV(yn.w_B, i, blend(wc, LoadV<T>(yp.w_B, i)));
   StoreQ(yn.q_WB, i,
-         Normalized(bk::Q4<T>{0.8 * qc.w + 0.2 * qp.w, 0.8 * qc.x + 0.2 * qp.x,
+         Normalized(lanes::Q4<T>{0.8 * qc.w + 0.2 * qp.w, 0.8 * qc.x + 0.2 * qp.x,
                               0.8 * qc.y + 0.2 * qp.y, 0.8 * qc.z + 0.2 * qp.z}));
 }
 
@@ -209,7 +194,7 @@ void StepKrash(const Model& m, State& s, Workspace& ws) {
   }
 
   // Predictor.
-  const bool avx2 = CpuHasAvx2();
+  const bool avx2 = lanes::CpuHasAvx2();
   if (avx2) PredictAvx2(m, s, ws);
   else PredictSse2(m, s, ws);
   ApplyKinematicMasses(m, s.t + h, yp);

@@ -49,6 +49,29 @@ OPENKRASH_LANE_INLINE double At(const double& x, int) { return x; }
 OPENKRASH_LANE_INLINE double& At(D4& x, int l) { return reinterpret_cast<double*>(&x)[l]; }
 OPENKRASH_LANE_INLINE double At(const D4& x, int l) { return x[l]; }
 
+// Lane values from per-lane pointers: element o of p[0..W). A D4 built
+// from four scalars in registers, not stored and reloaded, keeps store
+// forwarding stalls out of the gathers.
+template <class T>
+OPENKRASH_LANE_INLINE T Gather(const double* const* p, int o);
+template <>
+OPENKRASH_LANE_INLINE double Gather<double>(const double* const* p, int o) { return p[0][o]; }
+template <>
+OPENKRASH_LANE_INLINE D4 Gather<D4>(const double* const* p, int o) {
+  return D4{p[0][o], p[1][o], p[2][o], p[3][o]};
+}
+
+// What the CPU running this offers, asked once.
+inline bool CpuHasAvx2() {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2;
+}
+inline bool CpuHasAvx512vl() {
+  static const bool avx512 =
+      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
+  return avx512;
+}
+
 template <class T>
 struct Width;
 template <>

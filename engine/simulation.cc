@@ -66,7 +66,6 @@ Workspace MakeWorkspace(const Model& m) {
   ws.h_trial.beams_nl.assign(m.beam_nonlinear_ids.size(), BeamNonlinearState{});
   ws.h_trial.springs.assign(m.nspring, SpringState{});
   ws.beam_g_total.assign(m.nbeam, BeamVec{});
-  ws.beam_deflection.assign(m.nbeam, {});
   ws.beam_length.assign(m.nbeam, 0.0);
   ws.beam_kr.assign(m.nbeam, {1, 1, 1, 1, 1, 1});
   ws.beam_perm_set.assign(m.nbeam, {});

@@ -51,7 +51,7 @@ struct BeamState {
 };
 
 // The rest of a nonlinear beam's history (beam.h), kept apart so that the
-// per-step state of linear beams stays small (200 bytes instead of 800:
+// per-step state of linear beams stays small (about 160 bytes instead of 800:
 // large models then stay in cache). Figure-6 state per KRASH direction
 // x, y, z, θx, θy, θz; the governing direction of each coupled pair
 // (z, θy) and (y, θz), -1 until one goes nonlinear; plastic hinges
@@ -121,7 +121,6 @@ struct Workspace {
   Histories h_trial;
   // Per-beam results of the last evaluation, for output.
   std::vector<BeamVec> beam_g_total;
-  std::vector<std::array<double, 6>> beam_deflection;
   std::vector<double> beam_length;
   // Nonlinear-beam results of the last evaluation (beam.cc), per beam:
   std::vector<std::array<double, 6>> beam_kr;         // KR per direction x,y,z,θx,θy,θz

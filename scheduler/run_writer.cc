@@ -54,7 +54,7 @@ void H5RunWriter::Begin(const Model& model, const std::vector<ChannelInfo>& chan
   const size_t expected_rows = static_cast<size_t>(nsteps / model.output_every + 2);
   // The file is built in memory (all HDF5 work without system calls under
   // its lock) and written out in one piece by End(); very long runs stream
-  // to the temporary instead. Series deflate to about 55-60 %; post-run
+  // to the temporary instead. Series deflate to about 70 %; post-run
   // arrays (filtered copies) add a part again.
   // Creating the file, its datasets and attributes is one run of HDF5 calls.
   h5::Batch batch;

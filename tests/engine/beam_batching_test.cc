@@ -9,6 +9,7 @@
 #include <random>
 
 #include "engine/beam.h"
+#include "engine/lanes.h"
 #include "test_models.h"
 
 using namespace openkrash;
@@ -120,11 +121,11 @@ TEST_CASE("batched linear beams give the same numbers as one beam at a time", "[
     CHECK_FALSE(Same(one.ws.force_W[1], one.ws.force_W[2]));
     SECTION("SSE2") { RequireSame(m, one, Run(m, st, BeamBatching::kSse2, ev)); }
     SECTION("AVX2") {
-      if (!CpuHasAvx2()) WARN("this CPU has no AVX2: AVX2 path not checked");
+      if (!lanes::CpuHasAvx2()) WARN("this CPU has no AVX2: AVX2 path not checked");
       else RequireSame(m, one, Run(m, st, BeamBatching::kAvx2, ev));
     }
     SECTION("AVX-512") {
-      if (!CpuHasAvx512vl()) WARN("this CPU has no AVX-512VL: AVX-512 path not checked");
+      if (!lanes::CpuHasAvx512vl()) WARN("this CPU has no AVX-512VL: AVX-512 path not checked");
       else RequireSame(m, one, Run(m, st, BeamBatching::kAvx512, ev));
     }
     SECTION("auto") { RequireSame(m, one, Run(m, st, BeamBatching::kAuto, ev)); }
