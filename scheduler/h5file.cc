@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <bit>
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
@@ -206,8 +207,9 @@ Handle SimpleSpace(const std::vector<hsize_t>& dims, const Where& where) {
       where, "H5Screate_simple"));
 }
 
-// Chunk shape of about kChunkBytes: trailing dimensions whole, leading ones
-// cut first.
+// Chunk shape of at most about kChunkBytes: trailing dimensions whole,
+// leading ones cut first, and the dimension that is cut spread evenly over
+// its chunks (so the last one is not mostly padding).
 std::vector<hsize_t> ChunkDims(const std::vector<hsize_t>& dims,
                                size_t element_bytes) {
   std::vector<hsize_t> chunk(dims.size());
@@ -217,7 +219,9 @@ std::vector<hsize_t> ChunkDims(const std::vector<hsize_t>& dims,
     for (hsize_t c : chunk) bytes *= c;
     if (bytes <= kChunkBytes) break;
     hsize_t rest = bytes / chunk[k];  // Bytes of one slab along k.
-    chunk[k] = std::max<hsize_t>(1, kChunkBytes / rest);
+    const hsize_t most = std::max<hsize_t>(1, kChunkBytes / rest);
+    const hsize_t n = (chunk[k] + most - 1) / most;
+    chunk[k] = (chunk[k] + n - 1) / n;
   }
   return chunk;
 }
@@ -570,9 +574,53 @@ struct FilteredChunk {
   uint32_t filter_mask;
 };
 
+// Bits of information per byte (order-0 entropy) of `n` > 0 bytes, from
+// their histogram; c log2 c comes from a table for counts up to
+// kMaxPlaneBytes (a byte plane of the largest chunk).
+constexpr size_t kMaxPlaneBytes = 64 * 1024 / kElementBytes;
+double ByteEntropy(const unsigned char* p, size_t n) {
+  static const std::vector<double> c_log2_c = [] {
+    std::vector<double> t(kMaxPlaneBytes + 1, 0.0);
+    for (size_t c = 1; c < t.size(); ++c) t[c] = c * std::log2(static_cast<double>(c));
+    return t;
+  }();
+  // Four histograms: consecutive equal bytes would otherwise wait on one
+  // counter.
+  uint32_t h[4][256] = {};
+  size_t j = 0;
+  for (; j + 4 <= n; j += 4) {
+    ++h[0][p[j]];
+    ++h[1][p[j + 1]];
+    ++h[2][p[j + 2]];
+    ++h[3][p[j + 3]];
+  }
+  for (; j < n; ++j) ++h[0][p[j]];
+  double sum = 0;
+  for (int b = 0; b < 256; ++b) sum += c_log2_c[h[0][b] + h[1][b] + h[2][b] + h[3][b]];
+  return std::log2(static_cast<double>(n)) - sum / static_cast<double>(n);
+}
+
+// A byte plane above this entropy is stored, not deflated: Huffman coding
+// could save at most 1 - H/8 = 6 % of it, and matches in the low mantissa
+// bytes of changing values are rare, so deflating it costs time for a few
+// bytes. 7.5 was measured on the section-drop case's chunks: 37 % less
+// filter time than deflating everything, and 1 % smaller files (7.0 and
+// 7.8 give the same sizes within 0.1 %).
+constexpr double kStoredPlaneEntropy = 7.5;
+
 // Shuffles and deflates a chunk of `chunk_elements` 8-byte elements whose
 // first `elements` are at `src` and the rest are zero. Runs without any HDF5
 // call, hence outside HDF5's lock.
+//
+// The output is one zlib stream (RFC 1950/1951), which HDF5's deflate
+// filter (zlib's inflate) decodes like any other: after shuffling, the
+// chunk is 8 byte planes, least significant byte first. The leading planes
+// that look random (kStoredPlaneEntropy; mantissa bytes of changing values)
+// go into one stored block; libdeflate compresses the rest (sign, exponent
+// and high mantissa bytes, and whole planes of zeros or repeats) as the
+// final blocks. Deflate blocks need not be compressed, and a compressed
+// block need not refer back into the stored one, so the two concatenate
+// into a valid stream; the Adler-32 covers the whole chunk.
 FilteredChunk FilterChunk(const void* src, size_t elements,
                           size_t chunk_elements, const Where& where) {
   thread_local std::vector<unsigned char> shuffled;
@@ -593,20 +641,54 @@ FilteredChunk FilterChunk(const void* src, size_t elements,
     std::memset(shuffled.data(), 0, nbytes);
     std::memcpy(shuffled.data(), in, elements * kElementBytes);
   }
-  // libdeflate writes the same zlib format as zlib's compress2 (header,
-  // deflate blocks, Adler-32), which HDF5's deflate filter decodes, at
-  // about 2.7x zlib's speed on these chunks: compression is most of the
-  // cost of writing a case.
+  // Planes to store: only with a plane per element byte (shuffled, not a
+  // single element) and a stored block big enough to hold them (65535).
+  size_t stored_planes = 0;
+  if (chunk_elements > 1 && chunk_elements <= kMaxPlaneBytes &&
+      nbytes <= 0xFFFF)
+    while (stored_planes < kElementBytes &&
+           ByteEntropy(shuffled.data() + stored_planes * chunk_elements, chunk_elements) >
+               kStoredPlaneEntropy)
+      ++stored_planes;
+  const size_t stored_bytes = stored_planes * chunk_elements;
+
+  // libdeflate (about 2.7x zlib's speed on these chunks: compression is
+  // most of the cost of writing a case).
   thread_local DeflateCompressor comp;
   if (!comp.c) {
     comp.c = libdeflate_alloc_compressor(static_cast<int>(kDeflateLevel));
     if (!comp.c) Fail(where, "cannot allocate a deflate compressor", false);
   }
-  compressed.resize(libdeflate_zlib_compress_bound(comp.c, nbytes));
-  const size_t out_bytes = libdeflate_zlib_compress(comp.c, shuffled.data(), nbytes,
-                                                    compressed.data(), compressed.size());
-  if (out_bytes == 0) Fail(where, "deflate failed: output larger than its bound", false);
-  return {compressed.data(), out_bytes, 0};
+  const size_t rest = nbytes - stored_bytes;
+  compressed.resize(2 + 5 + stored_bytes + libdeflate_deflate_compress_bound(comp.c, rest) + 4);
+  unsigned char* w = compressed.data();
+  // zlib header: deflate, 32 KiB window, "fastest" level, no dictionary
+  // (0x7801, a multiple of 31 as RFC 1950 requires).
+  *w++ = 0x78;
+  *w++ = 0x01;
+  if (stored_bytes > 0) {
+    // Stored block: BFINAL (last block only when nothing follows), BTYPE
+    // 00, padding to the byte, then LEN and its complement, little-endian.
+    *w++ = rest == 0 ? 1 : 0;
+    const auto len = static_cast<uint16_t>(stored_bytes);
+    const auto nlen = static_cast<uint16_t>(~len);
+    *w++ = static_cast<unsigned char>(len & 0xFF);
+    *w++ = static_cast<unsigned char>(len >> 8);
+    *w++ = static_cast<unsigned char>(nlen & 0xFF);
+    *w++ = static_cast<unsigned char>(nlen >> 8);
+    std::memcpy(w, shuffled.data(), stored_bytes);
+    w += stored_bytes;
+  }
+  if (rest > 0) {
+    const size_t room = compressed.size() - static_cast<size_t>(w - compressed.data()) - 4;
+    const size_t n = libdeflate_deflate_compress(comp.c, shuffled.data() + stored_bytes, rest,
+                                                 w, room);
+    if (n == 0) Fail(where, "deflate failed: output larger than its bound", false);
+    w += n;
+  }
+  const uint32_t adler = libdeflate_adler32(1, shuffled.data(), nbytes);
+  for (int shift = 24; shift >= 0; shift -= 8) *w++ = static_cast<unsigned char>(adler >> shift);
+  return {compressed.data(), static_cast<size_t>(w - compressed.data()), 0};
 }
 
 // Hands one filtered chunk of whole rows to HDF5: `first_row` is a multiple
@@ -1248,13 +1330,51 @@ Handle CreateDataset(FileState& s, const std::string& p, hid_t type,
   return Handle(id);
 }
 
+// Chunks of whole rows of `dims` (chunk = ChunkDims) filtered into `out`
+// (see FilterChunk): no HDF5 call.
+void FilterRowChunks(const void* data, const std::vector<hsize_t>& dims,
+                     const std::vector<hsize_t>& chunk, const Where& where,
+                     std::vector<unsigned char>& bytes, std::vector<size_t>& ends) {
+  const size_t row_elements = Product(dims) / dims[0];
+  const size_t row_bytes = row_elements * kElementBytes;
+  bytes.clear();
+  ends.clear();
+  for (hsize_t r = 0; r < dims[0]; r += chunk[0]) {
+    const size_t nrows = std::min<hsize_t>(chunk[0], dims[0] - r);
+    const FilteredChunk c =
+        FilterChunk(static_cast<const unsigned char*>(data) + r * row_bytes,
+                    nrows * row_elements, chunk[0] * row_elements, where);
+    const auto* p = static_cast<const unsigned char*>(c.data);
+    bytes.insert(bytes.end(), p, p + c.bytes);
+    ends.push_back(bytes.size());
+  }
+}
+
+// Creates a chunked, compressed dataset and hands it the filtered chunks,
+// with its units and description: one batch of HDF5 calls.
+void WriteRowChunks(FileState& s, const std::string& p, hid_t file_type,
+                    const std::vector<hsize_t>& dims, const std::vector<hsize_t>& chunk,
+                    const std::vector<unsigned char>& bytes, const std::vector<size_t>& ends,
+                    const std::string& units, const std::string& description) {
+  const Where where{s.path, p};
+  Batch batch;
+  Handle space = SimpleSpace(dims, where);
+  Handle dataset = CreateDataset(s, p, file_type, space.get(), CompressedDcpl(s, chunk, where),
+                                 H5P_DEFAULT);
+  for (size_t k = 0; k < ends.size(); ++k) {
+    const size_t begin = k == 0 ? 0 : ends[k - 1];
+    WriteChunkBytes(dataset.get(), FilteredChunk{bytes.data() + begin, ends[k] - begin, 0},
+                    k * chunk[0], where);
+  }
+  WriteUnitsAndDescription(s, dataset.get(), units, description, where);
+}
+
 void WriteNumeric(FileState& s, const std::string& path, hid_t file_type,
                   hid_t mem_type, const void* data,
                   const std::vector<hsize_t>& dims, const std::string& units,
                   const std::string& description) {
   const std::string p = NormalizePath(path);
   const Where where{s.path, p};
-  Handle space = SimpleSpace(dims, where);
   const hsize_t n = Product(dims);
   const bool compressed = !dims.empty() && n > 0;
   const std::vector<hsize_t> chunk =
@@ -1265,29 +1385,18 @@ void WriteNumeric(FileState& s, const std::string& path, hid_t file_type,
   const bool whole_rows =
       compressed && H5Tget_size(file_type) == kElementBytes &&
       std::equal(chunk.begin() + 1, chunk.end(), dims.begin() + 1);
-  std::vector<std::vector<unsigned char>> filtered;
   if (whole_rows) {
-    const size_t row_elements = Product(dims) / dims[0];
-    const size_t row_bytes = row_elements * kElementBytes;
-    for (hsize_t r = 0; r < dims[0]; r += chunk[0]) {
-      const size_t nrows = std::min<hsize_t>(chunk[0], dims[0] - r);
-      const FilteredChunk c = FilterChunk(
-          static_cast<const unsigned char*>(data) + r * row_bytes,
-          nrows * row_elements, chunk[0] * row_elements, where);
-      const auto* bytes = static_cast<const unsigned char*>(c.data);
-      filtered.emplace_back(bytes, bytes + c.bytes);
-    }
+    thread_local std::vector<unsigned char> bytes;
+    thread_local std::vector<size_t> ends;
+    FilterRowChunks(data, dims, chunk, where, bytes, ends);
+    WriteRowChunks(s, p, file_type, dims, chunk, bytes, ends, units, description);
+    return;
   }
   Batch batch;
+  Handle space = SimpleSpace(dims, where);
   const hid_t dcpl = compressed ? CompressedDcpl(s, chunk, where) : H5P_DEFAULT;
   Handle dataset = CreateDataset(s, p, file_type, space.get(), dcpl, H5P_DEFAULT);
-  if (whole_rows) {
-    for (size_t k = 0; k < filtered.size(); ++k) {
-      WriteChunkBytes(dataset.get(),
-                      FilteredChunk{filtered[k].data(), filtered[k].size(), 0},
-                      k * chunk[0], where);
-    }
-  } else if (n > 0) {
+  if (n > 0) {
     Check(H5Dwrite(dataset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
           where, "cannot write dataset");
   }
@@ -1310,7 +1419,10 @@ AppendableDataset File::CreateAppendable(const std::string& path, size_t width,
   a->width = width;
   a->rank = width == 1 ? 1 : 2;
   a->chunk_rows = std::max<size_t>(1, kChunkBytes / (sizeof(double) * width));
-  if (expected_rows > 0) a->chunk_rows = std::min(a->chunk_rows, expected_rows);
+  if (expected_rows > 0) {
+    const size_t nchunks = (expected_rows + a->chunk_rows - 1) / a->chunk_rows;
+    a->chunk_rows = (expected_rows + nchunks - 1) / nchunks;
+  }
   // The buffer holds one chunk: sized once, not regrown row by row.
   a->buffer.reserve(a->chunk_rows * width);
 
@@ -1334,6 +1446,26 @@ void File::WriteArray(const std::string& path, const double* data,
                       const std::string& description) {
   WriteNumeric(state(), path, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, data, dims,
                units, description);
+}
+
+FilteredArray FilterArray(const double* data, const std::vector<hsize_t>& dims) {
+  FilteredArray a;
+  const Where where{"(in memory)", "(array)"};
+  if (dims.empty() || Product(dims) == 0)
+    Fail(where, "FilterArray needs at least one dimension and one element", false);
+  a.dims_ = dims;
+  a.chunk_ = ChunkDims(dims, kElementBytes);
+  if (!std::equal(a.chunk_.begin() + 1, a.chunk_.end(), dims.begin() + 1))
+    Fail(where, "FilterArray needs rows of at most 32 KiB", false);
+  FilterRowChunks(data, a.dims_, a.chunk_, where, a.bytes_, a.ends_);
+  return a;
+}
+
+void File::WriteFiltered(const std::string& path, const FilteredArray& array,
+                         const std::string& units, const std::string& description) {
+  FileState& s = state();
+  WriteRowChunks(s, NormalizePath(path), H5T_IEEE_F64LE, array.dims_, array.chunk_, array.bytes_,
+                 array.ends_, units, description);
 }
 
 void File::WriteArray(const std::string& path, const int64_t* data,

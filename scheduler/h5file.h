@@ -202,6 +202,27 @@ struct Table {
   int Find(std::string_view name) const;
 };
 
+// A numeric array of 8-byte elements (doubles) already chunked, shuffled
+// and deflated exactly as File::WriteArray stores it, made by FilterArray
+// without any HDF5 call, hence outside HDF5's lock, and written by
+// File::WriteFiltered in a few HDF5 calls: threads writing their own files
+// then compress at the same time and take turns only for the metadata.
+class FilteredArray {
+ public:
+  const std::vector<hsize_t>& dims() const { return dims_; }
+
+ private:
+  friend FilteredArray FilterArray(const double* data, const std::vector<hsize_t>& dims);
+  friend class File;
+  std::vector<hsize_t> dims_;
+  std::vector<hsize_t> chunk_;           // chunk shape (whole rows)
+  std::vector<unsigned char> bytes_;     // the filtered chunks, one after another
+  std::vector<size_t> ends_;             // end offset of each chunk in bytes_
+};
+
+// `dims` non-empty, every dimension > 0; reads the product of dims doubles.
+FilteredArray FilterArray(const double* data, const std::vector<hsize_t>& dims);
+
 // The bytes of a complete HDF5 file built in memory (File::CloseToImage).
 class FileImage {
  public:
@@ -281,9 +302,10 @@ class File {
                           const std::string& target_path);
 
   // --- Writers -----------------------------------------------------------
-  // `width` >= 1; see AppendableDataset. `expected_rows` (0 = unknown), when
-  // smaller than a default chunk, sizes the chunk to it: a short run's
-  // series then fill one chunk instead of compressing mostly padding.
+  // `width` >= 1; see AppendableDataset. `expected_rows` (0 = unknown)
+  // spreads that many rows evenly over the fewest chunks of at most the
+  // default size: a series then compresses little padding (1001 rows of 6
+  // make two chunks of 501 rows, not two of 682 of which 363 are zeros).
   AppendableDataset CreateAppendable(const std::string& path, size_t width,
                                      const std::string& units,
                                      const std::string& description,
@@ -295,6 +317,10 @@ class File {
   void WriteArray(const std::string& path, const int64_t* data,
                   const std::vector<hsize_t>& dims, const std::string& units,
                   const std::string& description);
+  // The array FilterArray made, as WriteArray(path, data, dims, ...) would
+  // have written it.
+  void WriteFiltered(const std::string& path, const FilteredArray& array,
+                     const std::string& units, const std::string& description);
   // 1-D variable-length UTF-8 string dataset.
   void WriteArray(const std::string& path,
                   const std::vector<std::string>& values,

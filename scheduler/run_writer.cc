@@ -1,5 +1,6 @@
 #include "scheduler/run_writer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -18,21 +19,21 @@ std::string SummaryAttributeName(const std::string& metric) {
   return s;
 }
 
-namespace {
-
-// Runs whose series would exceed this (uncompressed) are streamed to the
-// temporary file instead of built in memory, bounding memory per case.
-constexpr double kInMemoryMaxBytes = 512.0 * (1 << 20);
-
-}  // namespace
-
 struct H5RunWriter::Impl {
   std::string path;
   RunWriterOptions options;
   std::unique_ptr<h5::AtomicOutput> out;
   h5::File file;
-  std::vector<h5::AppendableDataset> datasets;
+  std::vector<h5::AppendableDataset> datasets;  // streamed series
   std::vector<ChannelInfo> channels;
+  // Series of an in-memory file are kept here, whole rows as Write() gets
+  // them, and become datasets in End(): no HDF5 call during the run, and
+  // every chunk is compressed before End() takes HDF5's lock, which it then
+  // holds once per case for the metadata only.
+  bool buffered = false;
+  size_t row_width = 0;
+  size_t nrows = 0;
+  std::vector<double> rows;
   bool committed = false;
 };
 
@@ -61,13 +62,19 @@ void H5RunWriter::Begin(const Model& model, const std::vector<ChannelInfo>& chan
   double series_bytes = 0;
   if (I.options.time_histories)
     for (const ChannelInfo& c : channels) series_bytes += 8.0 * c.width * expected_rows;
-  if (series_bytes <= kInMemoryMaxBytes) {
+  if (series_bytes <= I.options.in_memory_max_bytes) {
     const double hint = 0.8 * series_bytes + model.source_text.size() + (256 << 10);
     I.file = h5::File::CreateInMemory(I.out->temp_path(), static_cast<size_t>(hint));
   } else {
     I.file = h5::File::Create(I.out->temp_path());
   }
-  if (I.options.time_histories) {
+  I.buffered = I.options.time_histories && I.file.in_memory();
+  if (I.buffered) {
+    I.row_width = 0;
+    for (const ChannelInfo& c : channels)
+      I.row_width = std::max<size_t>(I.row_width, c.offset + c.width);
+    I.rows.reserve(I.row_width * expected_rows);
+  } else if (I.options.time_histories) {
     I.datasets.reserve(channels.size());
     for (const ChannelInfo& c : channels)
       I.datasets.push_back(I.file.CreateAppendable("/" + c.path, c.width, c.units, c.description,
@@ -92,6 +99,11 @@ void H5RunWriter::Begin(const Model& model, const std::vector<ChannelInfo>& chan
 void H5RunWriter::Write(const double* row) {
   Impl& I = *impl_;
   if (!I.options.time_histories) return;
+  if (I.buffered) {
+    I.rows.insert(I.rows.end(), row, row + I.row_width);
+    ++I.nrows;
+    return;
+  }
   for (size_t k = 0; k < I.datasets.size(); ++k) I.datasets[k].Append(row + I.channels[k].offset, 1);
 }
 
@@ -106,10 +118,35 @@ void H5RunWriter::WriteArray(const std::string& path, const std::vector<double>&
 void H5RunWriter::End(const Model& model, const RunSummary& s) {
   Impl& I = *impl_;
   h5::File& f = I.file;
-  // Compress every series' last chunk first; the HDF5 calls that follow,
-  // down to the close, then run as one batch.
+  // Compress every series (or, streamed, its last chunk) first; the HDF5
+  // calls that follow, down to the close, then run as one batch.
+  std::vector<h5::FilteredArray> series;
+  if (I.buffered && I.nrows > 0) {
+    series.reserve(I.channels.size());
+    std::vector<double> column;
+    for (const ChannelInfo& c : I.channels) {
+      column.resize(I.nrows * c.width);
+      for (size_t r = 0; r < I.nrows; ++r)
+        std::copy_n(I.rows.data() + r * I.row_width + c.offset, c.width,
+                    column.data() + r * c.width);
+      series.push_back(h5::FilterArray(
+          column.data(), c.width == 1 ? std::vector<hsize_t>{I.nrows}
+                                      : std::vector<hsize_t>{I.nrows, hsize_t(c.width)}));
+    }
+    I.rows = std::vector<double>();
+  }
   for (auto& d : I.datasets) d.Filter();
   std::optional<h5::Batch> batch(std::in_place);
+  if (I.buffered) {
+    for (size_t k = 0; k < I.channels.size(); ++k) {
+      const ChannelInfo& c = I.channels[k];
+      if (k < series.size()) {
+        f.WriteFiltered("/" + c.path, series[k], c.units, c.description);
+        series[k] = h5::FilteredArray();  // now in the image
+      } else  // no rows: the empty series, as streamed
+        f.CreateAppendable("/" + c.path, c.width, c.units, c.description).Close();
+    }
+  }
   for (auto& d : I.datasets) d.Close();
   f.RequireGroup("/summary");
   f.SetAttr("/summary", "status", StatusName(s.status));

@@ -3,11 +3,13 @@
 // engine channel into a chunked, compressed dataset under its path, with
 // units and description attributes, and writes /summary and provenance at
 // the end. The file is built in memory (h5::File::CreateInMemory: HDF5's
-// global lock is then never held across a system call) and End() writes it
-// under a temporary name, fsyncs and renames it into place (atomic_file.h),
-// so a reader never sees half a file; runs too long to hold in memory stream
-// to the temporary instead. A diverged run still commits, with status
-// "diverged".
+// global lock is then never held across a system call): Write() only keeps
+// the rows, and End() compresses every series (outside HDF5's lock), makes
+// the datasets in one batch of HDF5 calls, and writes the file under a
+// temporary name, fsyncs and renames it into place (atomic_file.h), so a
+// reader never sees half a file. Runs too long to hold in memory stream
+// their series to the temporary instead, one chunk at a time. A diverged
+// run still commits, with status "diverged".
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,6 +23,12 @@ struct RunWriterOptions {
   std::string case_id;     // sweep case id, "" for a single run
   std::string parameters_json;  // sweep case parameters, "" for a single run
   bool time_histories = true;   // false: /summary and provenance only
+  // Series larger than this (uncompressed bytes) stream to the temporary
+  // file instead of being built in memory: an in-memory case peaks at about
+  // 1.7x its series (the rows, then their compressed chunks and the file
+  // image), so 64 MB keeps a 64-thread node under 8 GB; a section-drop case
+  // has 5 MB. Both ways give the same datasets.
+  double in_memory_max_bytes = 64.0 * (1 << 20);
 };
 
 class H5RunWriter : public OutputSink {

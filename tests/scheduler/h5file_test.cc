@@ -596,10 +596,91 @@ TEST_CASE("filtered chunks decode with zlib to the bytes HDF5's own shuffle "
   H5Fclose(file);
 }
 
+TEST_CASE("random-looking low byte planes are stored and the rest deflated, "
+          "in one zlib stream HDF5 reads back bit for bit") {
+  // Values 1 + u / 2^20 with u uniform in [0, 1): sign, exponent and the
+  // top 20 mantissa bits fixed (planes 4-7 constant), the low
+  // 32 bits noise (planes 0-3 random).
+  TempDir dir;
+  const std::string name = dir / "run.h5";
+  std::vector<double> mixed, noise, zeros;
+  size_t chunk_rows = 0;
+  {
+    File f = File::Create(name);
+    AppendableDataset a = f.CreateAppendable("mixed", 1, "", "");
+    AppendableDataset n = f.CreateAppendable("noise", 1, "", "");
+    AppendableDataset z = f.CreateAppendable("zeros", 1, "", "");
+    chunk_rows = a.chunk_rows();
+    uint64_t x = 0x2545F4914F6CDD1Dull;
+    for (size_t k = 0; k < chunk_rows; ++k) {
+      x ^= x << 13;
+      x ^= x >> 7;
+      x ^= x << 17;
+      mixed.push_back(1.0 + static_cast<double>(x >> 11) * 0x1p-53 * 0x1p-20);
+      double d;
+      std::memcpy(&d, &x, 8);
+      noise.push_back(d);
+      zeros.push_back(0.0);
+    }
+    a.Append(mixed.data(), mixed.size());
+    n.Append(noise.data(), noise.size());
+    z.Append(zeros.data(), zeros.size());
+    f.Close();
+  }
+  std::vector<hsize_t> dims;
+  CHECK(BitMismatches(HdfRead(name, "/mixed", dims), mixed) == 0);
+  CHECK(BitMismatches(HdfRead(name, "/noise", dims), noise) == 0);
+  CHECK(BitMismatches(HdfRead(name, "/zeros", dims), zeros) == 0);
+  hid_t file = H5Fopen(name.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(file >= 0);
+  const size_t raw = 8 * chunk_rows;
+  auto stored_len = [](const std::vector<unsigned char>& b) {
+    return static_cast<size_t>(b[3]) | static_cast<size_t>(b[4]) << 8;
+  };
+  uint32_t mask = 9;
+  {
+    // Planes 0-3 random: one stored block of 4 planes, not final, then
+    // deflated planes much smaller than the 4 raw ones.
+    std::vector<unsigned char> b = RawChunk(file, "/mixed", 0, mask);
+    CHECK(mask == 0u);
+    REQUIRE(b.size() > 7);
+    CHECK(b[0] == 0x78);
+    CHECK(b[2] == 0x00);  // BFINAL 0, BTYPE 00
+    CHECK(stored_len(b) == 4 * chunk_rows);
+    CHECK((stored_len(b) ^ (size_t{b[5]} | size_t{b[6]} << 8)) == 0xFFFF);
+    CHECK(b.size() < 2 + 5 + 4 * chunk_rows + chunk_rows + 4);
+    // zlib's inflate, as HDF5's filter uses it, gives the shuffled bytes.
+    std::vector<unsigned char> shuffled = ZlibInflate(b, raw);
+    for (size_t j = 0; j < chunk_rows; ++j) {
+      unsigned char e[8];
+      std::memcpy(e, &mixed[j], 8);
+      for (size_t i = 0; i < 8; ++i) REQUIRE(shuffled[i * chunk_rows + j] == e[i]);
+    }
+  }
+  {
+    // All planes random: a single final stored block, 11 bytes of framing.
+    std::vector<unsigned char> b = RawChunk(file, "/noise", 0, mask);
+    CHECK(b[2] == 0x01);
+    CHECK(stored_len(b) == raw);
+    CHECK(b.size() == raw + 11);
+    CHECK(ZlibInflate(b, raw).size() == raw);
+  }
+  {
+    // Nothing random: no stored block, deflated to almost nothing.
+    std::vector<unsigned char> b = RawChunk(file, "/zeros", 0, mask);
+    CHECK((b[2] & 0x06) != 0x00);  // BTYPE of the first block is not stored
+    CHECK(b.size() < 100);
+    CHECK(ZlibInflate(b, raw) == std::vector<unsigned char>(raw, 0));
+  }
+  H5Fclose(file);
+}
+
 TEST_CASE("whole numeric arrays of several chunks with a partial last chunk "
           "read back exactly") {
   TempDir dir;
-  std::vector<double> d(5000 * 3);
+  // 5001 rows: chunks are spread evenly over the rows, so 5000 would
+  // divide into four whole chunks.
+  std::vector<double> d(5001 * 3);
   for (size_t k = 0; k < d.size(); ++k) d[k] = k % 13 == 0 ? -0.0 : 1.0 / (k + 1);
   std::vector<int64_t> i(10001);
   for (size_t k = 0; k < i.size(); ++k) {
@@ -607,13 +688,13 @@ TEST_CASE("whole numeric arrays of several chunks with a partial last chunk "
   }
   {
     File f = File::Create(dir / "run.h5");
-    f.WriteArray("d", d.data(), {5000, 3}, "m", "");
+    f.WriteArray("d", d.data(), {5001, 3}, "m", "");
     f.WriteArray("i", i.data(), {10001}, "", "");
     f.Close();
   }
   std::vector<hsize_t> dims;
   CHECK(BitMismatches(HdfRead(dir / "run.h5", "/d", dims), d) == 0);
-  CHECK(dims == std::vector<hsize_t>{5000, 3});
+  CHECK(dims == std::vector<hsize_t>{5001, 3});
   File f = File::OpenReadOnly(dir / "run.h5");
   std::vector<int64_t> got;
   f.ReadInt64s("/i", got, dims);
@@ -621,8 +702,8 @@ TEST_CASE("whole numeric arrays of several chunks with a partial last chunk "
   CHECK(got == i);
   DatasetLayout l = LayoutOf(f, "/d");
   REQUIRE(l.layout == H5D_CHUNKED);
-  CHECK(5000 % l.chunk[0] != 0);  // The last chunk is partial.
-  CHECK(StoredChunks(f.id(), "/d").size() == (5000 + l.chunk[0] - 1) / l.chunk[0]);
+  CHECK(5001 % l.chunk[0] != 0);  // The last chunk is partial.
+  CHECK(StoredChunks(f.id(), "/d").size() == (5001 + l.chunk[0] - 1) / l.chunk[0]);
   CHECK(StoredChunks(f.id(), "/i").size() == 3);
 }
 
