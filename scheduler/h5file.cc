@@ -78,6 +78,7 @@ struct FileState {
   Handle scalar_space;  // H5S_SCALAR
   Handle no_chunk_cache_dapl;
   Handle plain_dcpl;    // no filters, no timestamps
+  Handle string_dxpl;   // small type-conversion buffer (StringDxpl)
   Handle gcpl;          // groups without timestamps
   std::vector<std::pair<std::vector<hsize_t>, Handle>> compressed_dcpls;  // by chunk shape
 };
@@ -317,6 +318,21 @@ hid_t PlainCreation(Handle& slot, hid_t cls, const Where& where) {
     slot = std::move(plist);
   }
   return slot.get();
+}
+
+// Transfer properties for writing variable-length strings. Every H5Dwrite
+// that converts types allocates and zeroes its conversion buffer, 1 MiB by
+// default, however few the elements: for the model text of each case that
+// was 5 % of a small case's time, spent under HDF5's lock. 64 KiB holds
+// 4096 string pointers; longer lists are converted in strips.
+hid_t StringDxpl(FileState& s, const Where& where) {
+  if (!s.string_dxpl.valid()) {
+    Handle plist(CheckId(H5Pcreate(H5P_DATASET_XFER), where, "H5Pcreate"));
+    Check(H5Pset_buffer(plist.get(), 64 * 1024, nullptr, nullptr), where,
+          "cannot set the conversion buffer");
+    s.string_dxpl = std::move(plist);
+  }
+  return s.string_dxpl.get();
 }
 
 hid_t CompressedDcpl(FileState& s, const std::vector<hsize_t>& chunk,
@@ -1489,7 +1505,7 @@ void File::WriteArray(const std::string& path,
   ptrs.reserve(values.size());
   for (const std::string& v : values) ptrs.push_back(v.c_str());
   if (!values.empty()) {
-    Check(H5Dwrite(dataset.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+    Check(H5Dwrite(dataset.get(), type, H5S_ALL, H5S_ALL, StringDxpl(s, where),
                    ptrs.data()),
           where, "cannot write dataset");
   }
@@ -1506,7 +1522,7 @@ void File::WriteString(const std::string& path, std::string_view text,
                                  H5P_DEFAULT);
   const std::string owned(text);
   const char* ptr = owned.c_str();
-  Check(H5Dwrite(dataset.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &ptr),
+  Check(H5Dwrite(dataset.get(), type, H5S_ALL, H5S_ALL, StringDxpl(s, where), &ptr),
         where, "cannot write dataset");
   WriteUnitsAndDescription(s, dataset.get(), "", description, where);
 }

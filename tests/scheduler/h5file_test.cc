@@ -746,6 +746,26 @@ TEST_CASE("whole arrays of doubles, int64 and strings read back with their "
   CHECK(f.Dims("/a/d") == std::vector<hsize_t>{2, 3, 4});
 }
 
+TEST_CASE("string lists longer than one conversion buffer and long text "
+          "read back whole") {
+  // Strings are converted through a 64 KiB buffer (4096 pointers at a
+  // time): 10001 strings take three passes and a partial one.
+  TempDir dir;
+  std::vector<std::string> values;
+  for (int k = 0; k < 10001; ++k) values.push_back("case-" + std::to_string(k * 7919));
+  std::string text(3 << 20, 'x');  // 3 MiB, longer than the buffer
+  for (size_t k = 0; k < text.size(); k += 997) text[k] = static_cast<char>('a' + k % 26);
+  {
+    File f = File::Create(dir / "run.h5");
+    f.WriteArray("/ids", values, "");
+    f.WriteString("/provenance/model_json", text, "");
+    f.Close();
+  }
+  File f = File::OpenReadOnly(dir / "run.h5");
+  CHECK(f.ReadStrings("/ids") == values);
+  CHECK(f.ReadString("/provenance/model_json") == text);
+}
+
 TEST_CASE("attributes of every type round trip on the root, groups and "
           "datasets, and a second write replaces the first") {
   TempDir dir;
