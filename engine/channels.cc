@@ -18,6 +18,19 @@ static bool PerItemEnergy(const Model& m) {
   return m.nmass + m.nbeam + m.nspring <= kMaxPerItemEnergy;
 }
 
+std::string PathName(const std::string& id) {
+  if (id == ".") return "%2E";
+  if (id == "..") return "%2E%2E";
+  if (id.find_first_of("%/") == std::string::npos) return id;
+  std::string out;
+  for (char ch : id) {
+    if (ch == '%') out += "%25";
+    else if (ch == '/') out += "%2F";
+    else out += ch;
+  }
+  return out;
+}
+
 std::vector<ChannelInfo> DescribeChannels(const Model& m) {
   const UnitSystem& u = m.units;
   const std::string L = u.length, V = u.length + "/s", A = u.length + "/s^2";
@@ -27,7 +40,7 @@ std::vector<ChannelInfo> DescribeChannels(const Model& m) {
   };
   add("time", 1, "s", "time");
   for (int i = 0; i < m.nmass; ++i) {
-    const std::string p = "masses/" + m.mass_id[i] + "/";
+    const std::string p = "masses/" + PathName(m.mass_id[i]) + "/";
     add(p + "position", 3, L, "c.g. position x, y, z, ground axes (z down)");
     add(p + "velocity", 3, V, "c.g. velocity, ground axes");
     add(p + "acceleration", 3, A, "kinematic c.g. acceleration, ground axes (includes gravity)");
@@ -43,7 +56,7 @@ std::vector<ChannelInfo> DescribeChannels(const Model& m) {
     add(p + "angular_acceleration", 3, "rad/s^2", "angular acceleration, body axes");
   }
   for (int b = 0; b < m.nbeam; ++b) {
-    const std::string p = "beams/" + m.beam_id[b] + "/";
+    const std::string p = "beams/" + PathName(m.beam_id[b]) + "/";
     add(p + "force", 3, u.force,
         "load on the beam at end j, beam axes: axial (tension +), shear y, shear z");
     add(p + "moment", 3, u.moment, "moment on the beam at end j, beam axes: torsion, My, Mz");
@@ -58,7 +71,7 @@ std::vector<ChannelInfo> DescribeChannels(const Model& m) {
     add(p + "damping_energy", 1, u.energy, "damping work of the beam (DE)");
   }
   for (int k = 0; k < m.nspring; ++k) {
-    const std::string p = "springs/" + m.spring_id[k] + "/";
+    const std::string p = "springs/" + PathName(m.spring_id[k]) + "/";
     add(p + "force", 1, u.force, "axial load (crush + damping), compression +");
     add(p + "crush", 1, L, "crush (tip penetration), > 0 in contact");
     add(p + "permanent_crush", 1, L, "permanent crush d_max - F_max / k_unload");
@@ -67,11 +80,11 @@ std::vector<ChannelInfo> DescribeChannels(const Model& m) {
   }
   const AuxiliaryModel& aux = m.aux;
   for (int o = 0; o < aux.noccupant; ++o)
-    add("occupants/" + aux.occupant_id[o] + "/dri", 1, "1",
+    add("occupants/" + PathName(aux.occupant_id[o]) + "/dri", 1, "1",
         "spinal DRI = w^2 delta / g (w = 52.9 rad/s, zeta = 0.224), + = compression, at the "
         "integration step; HIC/SI are post-run arrays");
   for (int v = 0; v < aux.nvolume; ++v) {
-    const std::string p = "volumes/" + aux.volume_id[v] + "/";
+    const std::string p = "volumes/" + PathName(aux.volume_id[v]) + "/";
     const bool area = aux.volume_kind[v] == VolumeShape::Kind::kPolygon;
     add(p + "volume", 1, L + (area ? "^2" : "^3"),
         area ? "area of the planar cabin outline (section model)" : "occupiable volume");
@@ -94,16 +107,16 @@ std::vector<ChannelInfo> DescribeChannels(const Model& m) {
         std::string(k) == "total" ? "E_TOT = KE + PE + SE + DE + CE + FE - EW" : k);
   if (PerItemEnergy(m)) {
     for (int i = 0; i < m.nmass; ++i) {
-      add("energy/masses/" + m.mass_id[i] + "/KE", 1, u.energy, "kinetic energy of the mass");
-      add("energy/masses/" + m.mass_id[i] + "/PE", 1, u.energy, "gravitational energy -m g z");
+      add("energy/masses/" + PathName(m.mass_id[i]) + "/KE", 1, u.energy, "kinetic energy of the mass");
+      add("energy/masses/" + PathName(m.mass_id[i]) + "/PE", 1, u.energy, "gravitational energy -m g z");
     }
     for (int b = 0; b < m.nbeam; ++b) {
-      add("energy/beams/" + m.beam_id[b] + "/SE", 1, u.energy, "beam strain work");
-      add("energy/beams/" + m.beam_id[b] + "/DE", 1, u.energy, "beam damping work");
+      add("energy/beams/" + PathName(m.beam_id[b]) + "/SE", 1, u.energy, "beam strain work");
+      add("energy/beams/" + PathName(m.beam_id[b]) + "/DE", 1, u.energy, "beam damping work");
     }
     for (int k = 0; k < m.nspring; ++k) {
-      add("energy/springs/" + m.spring_id[k] + "/CE", 1, u.energy, "spring crush work");
-      add("energy/springs/" + m.spring_id[k] + "/FE", 1, u.energy, "spring friction work");
+      add("energy/springs/" + PathName(m.spring_id[k]) + "/CE", 1, u.energy, "spring crush work");
+      add("energy/springs/" + PathName(m.spring_id[k]) + "/FE", 1, u.energy, "spring friction work");
     }
   }
   int off = 0;

@@ -438,7 +438,7 @@ void Monitors::Finish(const Model& m, const State& s, RunSummary* out) {
   // (recorded masses).
   double worst = 0, floor_raw = 0, floor_filt = 0;
   for (int i = 0; i < m.nmass; ++i) {
-    const std::string p = "masses/" + m.mass_id[i] + "/";
+    const std::string p = "masses/" + PathName(m.mass_id[i]) + "/";
     add(p + "peak_accel_g", peak_accel_g[i], "g");
     add(p + "peak_accel_t", peak_accel_t[i], "s");
     add(p + "peak_accel_lag_g", peak_lag_g[i], "g");
@@ -468,20 +468,20 @@ void Monitors::Finish(const Model& m, const State& s, RunSummary* out) {
   add("cg/speed_final", cg_v.norm(), u.length + "/s");
 
   for (int b = 0; b < m.nbeam; ++b) {
-    add("beams/" + m.beam_id[b] + "/peak_axial", peak_beam_force[b], u.force);
-    add("beams/" + m.beam_id[b] + "/peak_moment", std::sqrt(peak_beam_moment2[b]), u.moment);
+    add("beams/" + PathName(m.beam_id[b]) + "/peak_axial", peak_beam_force[b], u.force);
+    add("beams/" + PathName(m.beam_id[b]) + "/peak_moment", std::sqrt(peak_beam_moment2[b]), u.moment);
   }
   for (int k = 0; k < m.nspring; ++k) {
     const SpringState& sp = s.h.springs[k];
-    add("springs/" + m.spring_id[k] + "/max_crush", sp.crush.d_max, u.length);
-    add("springs/" + m.spring_id[k] + "/permanent_crush", sp.crush.d_perm, u.length);
-    add("springs/" + m.spring_id[k] + "/peak_force", peak_spring_force[k], u.force);
+    add("springs/" + PathName(m.spring_id[k]) + "/max_crush", sp.crush.d_max, u.length);
+    add("springs/" + PathName(m.spring_id[k]) + "/permanent_crush", sp.crush.d_perm, u.length);
+    add("springs/" + PathName(m.spring_id[k]) + "/peak_force", peak_spring_force[k], u.force);
   }
 
   // Occupants.
   double dri_all = 0, hic15_all = 0, hic36_all = 0, si_all = 0;
   for (int o = 0; o < aux.noccupant; ++o) {
-    const std::string p = "occupants/" + aux.occupant_id[o] + "/";
+    const std::string p = "occupants/" + PathName(aux.occupant_id[o]) + "/";
     add(p + "dri", dri_max[o], "1");
     add(p + "dri_t", dri_t[o], "s");
     add(p + "dri_band", RiskBandIndex(dri_max[o]), "0: <0.5 %, 1: 0.5-5 %, 2: 5-50 %, 3: >50 %");
@@ -527,7 +527,7 @@ void Monitors::Finish(const Model& m, const State& s, RunSummary* out) {
   // Occupiable volumes.
   double loss_all = 0, pen_all = 0;
   for (int v = 0; v < aux.nvolume; ++v) {
-    const std::string p = "volumes/" + aux.volume_id[v] + "/";
+    const std::string p = "volumes/" + PathName(aux.volume_id[v]) + "/";
     const std::string vu =
         aux.volume_kind[v] == VolumeShape::Kind::kPolygon ? u.length + "^2" : u.length + "^3";
     const double loss = volume0[v] > 0 ? std::clamp(1.0 - volume_min[v] / volume0[v], 0.0, 1.0) : 0.0;
@@ -537,7 +537,7 @@ void Monitors::Finish(const Model& m, const State& s, RunSummary* out) {
     add(p + "volume_loss_t", volume_min_t[v], "s");
     double pen = 0, pen_t = 0;
     for (int w = aux.volume_watch_begin[v]; w < aux.volume_watch_begin[v + 1]; ++w) {
-      add(p + "penetration/" + aux.volume_watch_id[w], penetration_max[w], u.length);
+      add(p + "penetration/" + PathName(aux.volume_watch_id[w]), penetration_max[w], u.length);
       if (penetration_max[w] > pen) pen = penetration_max[w], pen_t = penetration_t[w];
     }
     add(p + "penetration_max", pen, u.length);
@@ -563,12 +563,12 @@ void Monitors::WritePostRun(const Model& m, OutputSink& sink) const {
         const int64_t kk = std::min<int64_t>(k, hist_n - 1);
         for (int a = 0; a < 3; ++a) data.push_back(hist[(slot * 3 + a) * hist_cap + kk]);
       }
-      sink.WriteArray("masses/" + m.mass_id[record_mass[slot]] + "/accelerometer_cfc", data, 3, A,
+      sink.WriteArray("masses/" + PathName(m.mass_id[record_mass[slot]]) + "/accelerometer_cfc", data, 3, A,
                       desc);
     }
   }
   for (int o = 0; o < aux.noccupant; ++o) {
-    const std::string p = "occupants/" + aux.occupant_id[o] + "/";
+    const std::string p = "occupants/" + PathName(aux.occupant_id[o]) + "/";
     sink.WriteArray(p + "dri_peak", {dri_max[o], dri_t[o], double(RiskBandIndex(dri_max[o]))}, 3,
                     "1|s|1",
                     "peak spinal compression DRI, its time, risk band (0: <0.5 %, 1: 0.5-5 %, "
@@ -586,7 +586,7 @@ void Monitors::WritePostRun(const Model& m, OutputSink& sink) const {
     if (w1 == w0) continue;
     std::vector<double> data;
     for (int w = w0; w < w1; ++w) data.push_back(penetration_max[w]), data.push_back(penetration_t[w]);
-    sink.WriteArray("volumes/" + aux.volume_id[v] + "/penetration_max", data, 2,
+    sink.WriteArray("volumes/" + PathName(aux.volume_id[v]) + "/penetration_max", data, 2,
                     m.units.length + "|s", "per watched point (watch order): largest depth, time");
   }
 }

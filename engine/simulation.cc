@@ -147,12 +147,27 @@ bool Simulation::CheckEnergy() {
 
 // Ruptures (SPEC §5): ruptured_at and rupture_cause on every beam, and a
 // count and the first time in the summary.
+// The id of every mass, beam, spring, occupant and volume whose result
+// group name is escaped (PathName), as an "id" attribute on the group, so a
+// reader can map the name back; ids that are their own name get none.
+void RecordEscapedIds(const Model& m, RunSummary* out) {
+  auto note = [&](const char* group, const std::string& id) {
+    const std::string name = PathName(id);
+    if (name != id) out->text_attrs.push_back({std::string("/") + group + "/" + name, "id", id});
+  };
+  for (const std::string& id : m.mass_id) note("masses", id);
+  for (const std::string& id : m.beam_id) note("beams", id);
+  for (const std::string& id : m.spring_id) note("springs", id);
+  for (const std::string& id : m.aux.occupant_id) note("occupants", id);
+  for (const std::string& id : m.aux.volume_id) note("volumes", id);
+}
+
 void RecordRuptures(const Model& m, const State& st, RunSummary* out) {
   int n = 0;
   double first = std::numeric_limits<double>::quiet_NaN();
   for (int b = 0; b < m.nbeam; ++b) {
     const BeamState& bs = st.h.beams[b];
-    const std::string path = "/beams/" + m.beam_id[b];
+    const std::string path = "/beams/" + PathName(m.beam_id[b]);
     std::string cause;
     if (bs.ruptured) {
       ++n;
@@ -161,8 +176,8 @@ void RecordRuptures(const Model& m, const State& st, RunSummary* out) {
         cause = "load interaction curve " + std::to_string(bs.rupture_cause - kRuptureLic);
       else
         cause = std::string("deflection ") + DirectionName(bs.rupture_cause - kRuptureDeflection);
-      out->metrics.emplace_back("beams/" + m.beam_id[b] + "/ruptured_at", bs.ruptured_at);
-      out->units.emplace_back("beams/" + m.beam_id[b] + "/ruptured_at", "s");
+      out->metrics.emplace_back("beams/" + PathName(m.beam_id[b]) + "/ruptured_at", bs.ruptured_at);
+      out->units.emplace_back("beams/" + PathName(m.beam_id[b]) + "/ruptured_at", "s");
     }
     out->number_attrs.push_back(
         {path, "ruptured_at", bs.ruptured ? bs.ruptured_at : std::numeric_limits<double>::quiet_NaN()});
@@ -217,6 +232,7 @@ RunSummary RunSimulation(const Model& model, OutputSink* sink, const std::atomic
   summary.steps = st.step;
   sim.mutable_monitors().Finish(model, st, &summary);
   RecordRuptures(model, st, &summary);
+  RecordEscapedIds(model, &summary);
   if (sink) {
     sim.monitors().WritePostRun(model, *sink);
     sink->End(model, summary);

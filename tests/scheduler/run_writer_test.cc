@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include "scheduler/h5file.h"
 #include "scheduler/model_loader.h"
@@ -81,4 +82,36 @@ TEST_CASE("a run built in memory and a run streamed to disk hold the same "
   CHECK(series > 150);
   CHECK(mismatched == 0);
   fs::remove_all(mem.parent_path());
+}
+
+TEST_CASE("a mass whose id has a slash gets its own escaped group with the "
+          "id as an attribute, beside a mass named like its first part") {
+  const nlohmann::json doc = nlohmann::json::parse(R"({
+    "schema": "openkrash.model/1", "name": "ids", "units": "SI",
+    "run": {"t_end": 0.002, "dt": 1e-5, "output_dt": 1e-4},
+    "masses": [
+      {"id": "fwd/block", "mass": 10, "inertia": [1, 1, 1], "position": [0, 0, -1]},
+      {"id": "fwd", "mass": 10, "inertia": [1, 1, 1], "position": [1, 0, -1]}
+    ]})");
+  const Model m = CompileModelJson(doc, "ids.json", doc.dump());
+  const fs::path out = Scratch("ids.h5");
+  {
+    H5RunWriter w(out.string(), RunWriterOptions{});
+    RunSimulation(m, &w);
+    REQUIRE(w.committed());
+  }
+  const h5::File f = h5::File::OpenReadOnly(out.string());
+  std::vector<std::string> names;
+  for (const h5::Entry& e : f.List("/masses")) names.push_back(e.name);
+  CHECK(names == std::vector<std::string>{"fwd", "fwd%2Fblock"});
+  CHECK(f.ReadAttrString("/masses/fwd%2Fblock", "id") == "fwd/block");
+  CHECK(f.ListAttrs("/masses/fwd").empty());  // its own name: no id attribute
+  // Same shape in both groups: nothing of one mass landed in the other.
+  std::vector<std::string> a, b;
+  for (const h5::Entry& e : f.List("/masses/fwd")) a.push_back(e.name);
+  for (const h5::Entry& e : f.List("/masses/fwd%2Fblock")) b.push_back(e.name);
+  CHECK(a == b);
+  CHECK(f.ReadDoubles("/masses/fwd%2Fblock/position")[0] == 0.0);
+  CHECK(f.ReadDoubles("/masses/fwd/position")[0] == 1.0);
+  fs::remove_all(out.parent_path());
 }
