@@ -188,6 +188,7 @@ struct LaneIO<double> {
   OPENKRASH_LANE_INLINE double Gather(const double* const* p, int o) const {
     return lanes::Gather<double>(p, o);
   }
+  OPENKRASH_LANE_INLINE double GatherAt(const double* a, const int* idx) const { return a[idx[0]]; }
 };
 template <>
 struct LaneIO<lanes::D4> {
@@ -199,6 +200,9 @@ struct LaneIO<lanes::D4> {
   OPENKRASH_LANE_INLINE lanes::D4 Gather(const double* const* p, int o) const {
     return lanes::Gather<lanes::D4>(p, o);
   }
+  OPENKRASH_LANE_INLINE lanes::D4 GatherAt(const double* a, const int* idx) const {
+    return lanes::D4{a[idx[0]], a[idx[1]], a[idx[2]], a[idx[3]]};
+  }
 };
 
 template <class T>
@@ -206,18 +210,21 @@ OPENKRASH_LANE_INLINE Vec3 Get(const bk::V3<T>& v, int l) {
   return Vec3(lanes::At(v.x, l), lanes::At(v.y, l), lanes::At(v.z, l));
 }
 
-// Per lane: pointers to the data of the lane's beam ends (mass a = end i).
+// Per lane: the lane's end masses (a = end i) and pointers to their data;
+// rotation matrices are read from the workspace's per-element arrays.
 template <int W>
 struct EndPointers {
-  const double *R_a[W], *R_b[W], *p_a[W], *p_b[W], *v_a[W], *v_b[W], *w_a[W], *w_b[W],
-      *q_a[W], *q_b[W];
+  const std::array<std::vector<double>, 9>* R = nullptr;
+  int ma[W], mb[W];
+  const double *p_a[W], *p_b[W], *v_a[W], *v_b[W], *w_a[W], *w_b[W], *q_a[W], *q_b[W];
 };
 
 template <int W>
 OPENKRASH_LANE_INLINE void PointEnds(const Model& m, const BodyStates& y, const Workspace& ws,
                                      int l, int b, EndPointers<W>& e) {
   const int ma = m.beam_mass_i[b], mb = m.beam_mass_j[b];
-  e.R_a[l] = ws.R_WB[ma].data(), e.R_b[l] = ws.R_WB[mb].data();  // column-major
+  e.R = &ws.R_WB;
+  e.ma[l] = ma, e.mb[l] = mb;
   e.p_a[l] = y.p_W[ma].data(), e.p_b[l] = y.p_W[mb].data();
   e.v_a[l] = y.v_W[ma].data(), e.v_b[l] = y.v_W[mb].data();
   e.w_a[l] = ws.w_W[ma].data(), e.w_b[l] = ws.w_W[mb].data();
@@ -227,11 +234,10 @@ OPENKRASH_LANE_INLINE void PointEnds(const Model& m, const BodyStates& y, const 
 template <class T, int W>
 OPENKRASH_LANE_INLINE void GatherEnds(const LaneIO<T>& io, const EndPointers<W>& e,
                                       bk::PoseInput<T>& in) {
-  for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) {
-      in.R_a.m[3 * r + k] = io.Gather(e.R_a, 3 * k + r);
-      in.R_b.m[3 * r + k] = io.Gather(e.R_b, 3 * k + r);
-    }
+  for (int k = 0; k < 9; ++k) {
+    in.R_a.m[k] = io.GatherAt((*e.R)[k].data(), e.ma);
+    in.R_b.m[k] = io.GatherAt((*e.R)[k].data(), e.mb);
+  }
   auto v3 = [&](const double* const* p) { return bk::V3<T>{io.Gather(p, 0), io.Gather(p, 1), io.Gather(p, 2)}; };
   auto q4 = [&](const double* const* p) {
     return bk::Q4<T>{io.Gather(p, 3), io.Gather(p, 0), io.Gather(p, 1), io.Gather(p, 2)};

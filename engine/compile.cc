@@ -48,6 +48,14 @@ class Compiler {
     PackBeamBlocks(m_);
     m_.mass_inv_m.resize(m_.nmass);
     for (int i = 0; i < m_.nmass; ++i) m_.mass_inv_m[i] = 1.0 / m_.mass_m[i];
+    for (int k = 0; k < 9; ++k) {
+      m_.mass_I_soa[k].resize(m_.nmass);
+      m_.mass_Iinv_soa[k].resize(m_.nmass);
+      for (int i = 0; i < m_.nmass; ++i) {
+        m_.mass_I_soa[k][i] = m_.mass_I[i](k / 3, k % 3);
+        m_.mass_Iinv_soa[k][i] = m_.mass_Iinv[i](k / 3, k % 3);
+      }
+    }
     EstimateStableStep(m_);
     if (m_.dt > m_.dt_stable) {
       m_.warnings.push_back("run.dt = " + Num(m_.dt) + " s exceeds the stable estimate " +

@@ -2,8 +2,155 @@
 
 #include "engine/beam.h"
 #include "engine/ground.h"
+#include "engine/lane_vec.h"
+#include "engine/lanes.h"
+
+#include <algorithm>
+#include <type_traits>
+
+// Lanes of D4 live only inside always_inline code (lanes.h).
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace openkrash {
+namespace {
+
+using lanes::Bc;
+
+// --- per-mass passes over lanes of four masses -----------------------------
+// Masses [i, i + W) as one lane each (W = 4 for D4, 1 for double), with the
+// same IEEE operations either way (lanes.h), so the tail and a CPU without
+// AVX2 give the numbers a batch would. Masses are kept as arrays of Eigen
+// objects (BodyStates), whose elements lanes read one by one; the per-mass
+// constants and the rotation matrices the second pass needs are also kept
+// as one array per element (Model::mass_I_soa, Workspace::R_WB), read four
+// masses at a time. This made the two passes 3x cheaper than Eigen's
+// one-mass-at-a-time code (a prototype: 21 ns -> 7.8 ns per mass).
+
+// Element o of the W consecutive objects of `stride` doubles from a + i.
+template <class T>
+OPENKRASH_LANE_INLINE T Strided(const double* a, int stride, int i, int o);
+template <>
+OPENKRASH_LANE_INLINE double Strided<double>(const double* a, int stride, int i, int o) {
+  return a[stride * i + o];
+}
+template <>
+OPENKRASH_LANE_INLINE lanes::D4 Strided<lanes::D4>(const double* a, int stride, int i, int o) {
+  const double* p = a + stride * i + o;
+  return lanes::D4{p[0], p[stride], p[2 * stride], p[3 * stride]};
+}
+template <class T>
+OPENKRASH_LANE_INLINE void PutStrided(double* a, int stride, int i, int o, const T& v) {
+  for (int l = 0; l < lanes::Width<T>::value; ++l) a[stride * (i + l) + o] = lanes::At(v, l);
+}
+template <class T>
+OPENKRASH_LANE_INLINE T Load(const std::vector<double>& a, int i) {
+  if constexpr (std::is_same_v<T, double>) {
+    return a[i];
+  } else {
+    T v;
+    __builtin_memcpy(&v, a.data() + i, sizeof v);
+    return v;
+  }
+}
+template <class T>
+OPENKRASH_LANE_INLINE void Store(std::vector<double>& a, int i, const T& v) {
+  if constexpr (std::is_same_v<T, double>) {
+    a[i] = v;
+  } else {
+    __builtin_memcpy(a.data() + i, &v, sizeof v);
+  }
+}
+template <class T>
+OPENKRASH_LANE_INLINE lanes::V3<T> LoadV3(const std::vector<Vec3>& a, int i) {
+  const double* p = a.data()->data();
+  return {Strided<T>(p, 3, i, 0), Strided<T>(p, 3, i, 1), Strided<T>(p, 3, i, 2)};
+}
+template <class T>
+OPENKRASH_LANE_INLINE void StoreV3(std::vector<Vec3>& a, int i, const lanes::V3<T>& v) {
+  double* p = a.data()->data();
+  PutStrided(p, 3, i, 0, v.x), PutStrided(p, 3, i, 1, v.y), PutStrided(p, 3, i, 2, v.z);
+}
+static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Quat) == 4 * sizeof(double) &&
+                  sizeof(Mat3) == 9 * sizeof(double),
+              "arrays of these are read as plain doubles");
+
+// R_WB from q_WB (Eigen's toRotationMatrix, operation for operation, so the
+// matrices are those Eigen gives) and w_W = R_WB w_B.
+template <class T>
+OPENKRASH_LANE_INLINE void Rotations(int i, const BodyStates& y, Workspace& ws) {
+  const double* q = y.q_WB.data()->coeffs().data();  // x y z w per mass
+  const T x = Strided<T>(q, 4, i, 0), yq = Strided<T>(q, 4, i, 1), z = Strided<T>(q, 4, i, 2),
+          w = Strided<T>(q, 4, i, 3);
+  const T tx = 2.0 * x, ty = 2.0 * yq, tz = 2.0 * z;
+  const T twx = tx * w, twy = ty * w, twz = tz * w;
+  const T txx = tx * x, txy = ty * x, txz = tz * x;
+  const T tyy = ty * yq, tyz = tz * yq, tzz = tz * z;
+  const lanes::M3<T> R{{1.0 - (tyy + tzz), txy - twz, txz + twy,   //
+                        txy + twz, 1.0 - (txx + tzz), tyz - twx,   //
+                        txz - twy, tyz + twx, 1.0 - (txx + tyy)}};
+  for (int k = 0; k < 9; ++k) Store(ws.R_WB[k], i, R.m[k]);
+  StoreV3(ws.w_W, i, lanes::Mul(R, LoadV3<T>(y.w_B, i)));
+}
+
+// Newton (ground axes) and Euler (body axes, full inertia tensor), as if
+// every mass were free; ComputeAccelerations then sets the kinematic ones.
+template <class T>
+OPENKRASH_LANE_INLINE void NewtonEuler(int i, const Model& m, const BodyStates& y, BodyRates& f,
+                                       const Workspace& ws) {
+  const T inv_m = Load<T>(m.mass_inv_m, i);
+  const lanes::V3<T> F = LoadV3<T>(ws.force_W, i) + LoadV3<T>(m.mass_lift_W, i);
+  // + g_W = (0, 0, g) on every axis, as Eigen's vector sum does (x + 0
+  // turns a -0 into +0).
+  StoreV3(f.a_W, i,
+          lanes::V3<T>{inv_m * F.x + Bc<T>(0.0), inv_m * F.y + Bc<T>(0.0),
+                       inv_m * F.z + Bc<T>(m.gravity)});
+  lanes::M3<T> R, I, Iinv;
+  for (int k = 0; k < 9; ++k) {
+    R.m[k] = Load<T>(ws.R_WB[k], i);
+    I.m[k] = Load<T>(m.mass_I_soa[k], i);
+    Iinv.m[k] = Load<T>(m.mass_Iinv_soa[k], i);
+  }
+  const lanes::V3<T> M_B = lanes::MulT(R, LoadV3<T>(ws.torque_W, i));
+  const lanes::V3<T> w = LoadV3<T>(y.w_B, i);
+  StoreV3(f.dw_B, i, lanes::Mul(Iinv, M_B - lanes::Cross(w, lanes::Mul(I, w))));
+}
+
+template <class T>
+OPENKRASH_LANE_INLINE void RotationsPass(const Model& m, const BodyStates& y, Workspace& ws) {
+  if (m.nmass == 0) return;
+  std::fill_n(ws.force_W.data()->data(), 3 * m.nmass, 0.0);
+  std::fill_n(ws.torque_W.data()->data(), 3 * m.nmass, 0.0);
+  int i = 0;
+  if constexpr (!std::is_same_v<T, double>)
+    for (; i + lanes::kWidth <= m.nmass; i += lanes::kWidth) Rotations<T>(i, y, ws);
+  for (; i < m.nmass; ++i) Rotations<double>(i, y, ws);
+}
+template <class T>
+OPENKRASH_LANE_INLINE void NewtonEulerPass(const Model& m, const BodyStates& y, BodyRates& f,
+                                           const Workspace& ws) {
+  if (m.nmass == 0) return;
+  int i = 0;
+  if constexpr (!std::is_same_v<T, double>)
+    for (; i + lanes::kWidth <= m.nmass; i += lanes::kWidth) NewtonEuler<T>(i, m, y, f, ws);
+  for (; i < m.nmass; ++i) NewtonEuler<double>(i, m, y, f, ws);
+}
+
+__attribute__((target("avx2"))) void RotationsAvx2(const Model& m, const BodyStates& y,
+                                                   Workspace& ws) {
+  RotationsPass<lanes::D4>(m, y, ws);
+}
+__attribute__((target("avx2"))) void NewtonEulerAvx2(const Model& m, const BodyStates& y,
+                                                     BodyRates& f, const Workspace& ws) {
+  NewtonEulerPass<lanes::D4>(m, y, f, ws);
+}
+void RotationsSse2(const Model& m, const BodyStates& y, Workspace& ws) {
+  RotationsPass<lanes::D4>(m, y, ws);
+}
+void NewtonEulerSse2(const Model& m, const BodyStates& y, BodyRates& f, const Workspace& ws) {
+  NewtonEulerPass<lanes::D4>(m, y, f, ws);
+}
+
+}  // namespace
 
 void ApplyKinematicMasses(const Model& m, double t, BodyStates& y) {
   for (int i = 0; i < m.nmass; ++i) {
@@ -30,12 +177,9 @@ void ComputeAccelerations(const Model& m, double t, const BodyStates& y,
                           const Histories& base, double dt, Histories& next,
                           BodyRates& f, Workspace& ws, Evaluation eval) {
   ws.time = t;
-  for (int i = 0; i < m.nmass; ++i) {
-    ws.R_WB[i] = y.q_WB[i].toRotationMatrix();
-    ws.w_W[i] = ws.R_WB[i] * y.w_B[i];
-    ws.force_W[i].setZero();
-    ws.torque_W[i].setZero();
-  }
+  const bool avx2 = lanes::CpuHasAvx2();
+  if (avx2) RotationsAvx2(m, y, ws);
+  else RotationsSse2(m, y, ws);
 
   ComputeBeamForces(m, y, base, dt, next, ws, eval);
   ComputeSpringForces(m, t, y, base.springs, dt, next.springs, ws);
@@ -47,7 +191,7 @@ void ComputeAccelerations(const Model& m, double t, const BodyStates& y,
     if (pl.quantity == PrescribedLoad::Quantity::kAcceleration) continue;
     Vec3 v = Vec3::Zero();
     v[pl.axis] = pl.table.Value(t);
-    if (pl.body_frame) v = ws.R_WB[pl.mass] * v;
+    if (pl.body_frame) v = ws.R(pl.mass) * v;
     if (pl.quantity == PrescribedLoad::Quantity::kForce) {
       ws.force_W[pl.mass] += v;
       power += v.dot(y.v_W[pl.mass]);
@@ -57,7 +201,8 @@ void ComputeAccelerations(const Model& m, double t, const BodyStates& y,
     }
   }
 
-  const Vec3 g_W(0, 0, m.gravity);
+  if (avx2) NewtonEulerAvx2(m, y, f, ws);
+  else NewtonEulerSse2(m, y, f, ws);
   for (int i = 0; i < m.nmass; ++i) {
     if (m.mass_kind[i] != MassKind::kFree) {
       // Loads the structure puts on a driven mass; minus their power is
@@ -75,10 +220,6 @@ void ComputeAccelerations(const Model& m, double t, const BodyStates& y,
       continue;
     }
     power += m.mass_lift_W[i].dot(y.v_W[i]);
-    f.a_W[i] = m.mass_inv_m[i] * (ws.force_W[i] + m.mass_lift_W[i]) + g_W;
-    const Vec3 M_B = ws.R_WB[i].transpose() * ws.torque_W[i];
-    const Vec3& w = y.w_B[i];
-    f.dw_B[i] = m.mass_Iinv[i] * (M_B - w.cross(m.mass_I[i] * w));
   }
   ws.external_power = power;
 }

@@ -87,9 +87,10 @@ void ComputeSpringForces(const Model& m, double /*t*/, const BodyStates& y,
     SpringState& s1 = next[s];
     s1 = s0;
     const int mi = m.spring_mass[s];
-    const Vec3 r = ws.R_WB[mi] * m.spring_r_B[s];
+    const Mat3 R = ws.R(mi);
+    const Vec3 r = R * m.spring_r_B[s];
     const Vec3 attach = y.p_W[mi] + r;
-    const Vec3 d = m.spring_axis[s] < 0 ? n : Vec3(ws.R_WB[mi] * m.spring_axis_B[s]);
+    const Vec3 d = m.spring_axis[s] < 0 ? n : Vec3(R * m.spring_axis_B[s]);
     const Vec3 tip = attach + m.spring_length[s] * d;
     const double nd = n.dot(d);
     const double pen = n.dot(tip);

@@ -66,6 +66,10 @@ struct Model {
   std::vector<double> mass_inv_m;      // 1 / mass (Newton multiplies: no division per step)
   std::vector<Mat3> mass_I;            // inertia tensor, body axes
   std::vector<Mat3> mass_Iinv;
+  // The same two, element k = 3 row + column of every mass in turn: the
+  // Newton-Euler pass over lanes of four masses (dynamics.cc) reads each
+  // element of four masses with one vector load. Set by Compile().
+  std::array<std::vector<double>, 9> mass_I_soa, mass_Iinv_soa;
   std::vector<MassKind> mass_kind;
   std::vector<MassRole> mass_role;
   std::vector<Vec3> mass_lift_W;       // constant lift force, ground axes

@@ -211,7 +211,7 @@ void Monitors::Update(const Model& m, const State& s, const Workspace& ws) {
   const bool record = hist_n < hist_cap;
   for (int i = 0; i < m.nmass; ++i) {
     // Accelerometer: specific force (kinematic minus gravity), body axes.
-    accel_B[i] = ws.R_WB[i].transpose() * (s.f.a_W[i] - g_W);
+    accel_B[i] = ws.R(i).transpose() * (s.f.a_W[i] - g_W);
     // Peaks compared squared against the peak in the model's units; the
     // root and the conversion to g only when a peak rises.
     const double a2 = accel_B[i].squaredNorm();

@@ -57,7 +57,7 @@ Workspace MakeWorkspace(const Model& m) {
   Workspace ws;
   ws.y_trial.Resize(m.nmass);
   ws.f_trial.Resize(m.nmass);
-  ws.R_WB.assign(m.nmass, Mat3::Identity());
+  for (int k = 0; k < 9; ++k) ws.R_WB[k].assign(m.nmass, k % 4 == 0 ? 1.0 : 0.0);  // identity
   ws.qdot.assign(m.nmass, Eigen::Vector4d::Zero());
   ws.w_W.assign(m.nmass, Vec3::Zero());
   ws.force_W.assign(m.nmass, Vec3::Zero());

@@ -113,7 +113,19 @@ enum class Evaluation { kTrial, kCommit };
 struct Workspace {
   BodyStates y_trial;
   BodyRates f_trial;
-  std::vector<Mat3> R_WB;     // rotation matrices of the state being evaluated
+  // Rotation matrices of the state being evaluated, one array per element
+  // (k = 3 row + column) over the masses: the lane passes of dynamics.cc
+  // write and read four masses' elements at once, the beam kernel gathers
+  // them per end. R(i) / SetR(i, R) for one mass.
+  std::array<std::vector<double>, 9> R_WB;
+  Mat3 R(int i) const {
+    Mat3 R;
+    for (int k = 0; k < 9; ++k) R(k / 3, k % 3) = R_WB[k][i];
+    return R;
+  }
+  void SetR(int i, const Mat3& R) {
+    for (int k = 0; k < 9; ++k) R_WB[k][i] = R(k / 3, k % 3);
+  }
   std::vector<Eigen::Vector4d> qdot;  // KRASH: attitude rates at t, predictor to corrector
   std::vector<Vec3> w_W;      // angular velocity in ground axes
   std::vector<Vec3> force_W;  // total applied force per mass

@@ -57,8 +57,8 @@ struct Eval {
 Eval Run(const Model& m, const State& st, BeamBatching batching, Evaluation ev) {
   Eval e{MakeWorkspace(m), st.h};
   for (int i = 0; i < m.nmass; ++i) {
-    e.ws.R_WB[i] = st.y.q_WB[i].toRotationMatrix();
-    e.ws.w_W[i] = e.ws.R_WB[i] * st.y.w_B[i];
+    e.ws.SetR(i, st.y.q_WB[i].toRotationMatrix());
+    e.ws.w_W[i] = e.ws.R(i) * st.y.w_B[i];
     e.ws.force_W[i].setZero();
     e.ws.torque_W[i].setZero();
   }

@@ -1,5 +1,6 @@
-// The KRASH predictor and corrector run over lanes of four masses
-// (integrator.cc, lanes.h), the last n mod 4 masses one by one. A mass must
+// The KRASH predictor and corrector (integrator.cc) and the rotation and
+// Newton-Euler passes (dynamics.cc) run over lanes of four masses
+// (lanes.h), the last n mod 4 masses one by one. A mass must
 // get the same numbers wherever it falls: five identical free bodies (a
 // batch of four and a tail of one) stay bit-identical through a tumbling
 // run with gravity, and equal a single body run alone (all tail).
@@ -14,10 +15,15 @@ using namespace openkrash::test;
 
 namespace {
 
-ModelSpec Bodies(int n) {
+ModelSpec Bodies(int n, bool products = false) {
   ModelSpec s = Spec(0.05, 1e-4, "krash", 9.80665);
-  for (int i = 0; i < n; ++i)
-    s.masses.push_back(Mass("b" + std::to_string(i), 2.0, {0, 0, 0}, {0.1, 0.2, 0.3}));
+  for (int i = 0; i < n; ++i) {
+    // A full tensor: every element of I and its inverse enters Euler's
+    // equations (the Newton-Euler pass reads them per element, dynamics.cc).
+    s.masses.push_back(Mass("b" + std::to_string(i), 2.0, {0, 0, 0},
+                            products ? Vec3Spec{0.15, 0.2, 0.3} : Vec3Spec{0.1, 0.2, 0.3}));
+    if (products) s.masses.back().products = {0.01, -0.02, 0.015};
+  }
   // All at the c.g., so the initial rigid motion v0 + w x r gives each the
   // same velocity; spinning fast near the intermediate axis.
   s.initial.velocity = {1.0, -0.5, 2.0};
@@ -31,8 +37,10 @@ bool Same(const double* a, const double* b, int n) { return std::memcmp(a, b, si
 
 TEST_CASE("a body in a batch of four and a body in the scalar tail integrate to the same bits",
           "[integrator][batching]") {
-  const Model m5 = Compile(Bodies(5));
-  const Model m1 = Compile(Bodies(1));
+  const bool products = GENERATE(false, true);
+  INFO("products of inertia " << products);
+  const Model m5 = Compile(Bodies(5, products));
+  const Model m1 = Compile(Bodies(1, products));
   Simulation s5(m5), s1(m1);
   for (int k = 0; k < 500; ++k) {
     REQUIRE(s5.Step());

@@ -29,7 +29,7 @@ struct Rig {
     st.y.p_W[1] = p;
     st.y.q_WB[1] = q;
     for (int i = 0; i < m.nmass; ++i) {
-      ws.R_WB[i] = st.y.q_WB[i].toRotationMatrix();
+      ws.SetR(i, st.y.q_WB[i].toRotationMatrix());
       ws.w_W[i].setZero();
       ws.force_W[i].setZero();
       ws.torque_W[i].setZero();
