@@ -84,6 +84,13 @@ class LagFilter {
 
   double value() const { return y_; }
   double tau() const { return tau_; }
+  // The two gains of Step for this dt: y1 = x1 + (y0 - x0) decay - (x1 - x0)
+  // ramp_gain. For callers that run many filters of one tau as arrays.
+  void Gains(double dt, double* decay, double* ramp_gain) {
+    UpdateDecay(dt);
+    *decay = decay_;
+    *ramp_gain = ramp_gain_;
+  }
 
  private:
   // exp(-dt/tau) and the ramp gain, cached for the last dt seen.

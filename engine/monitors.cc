@@ -27,9 +27,15 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <type_traits>
 
+#include "engine/lane_vec.h"
+#include "engine/lanes.h"
 #include "engine/simulation.h"
 #include "engine/volume.h"
+
+// Lanes of D4 live only inside always_inline code (lanes.h).
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace openkrash {
 namespace {
@@ -60,6 +66,116 @@ Vec3 PointPosition(const State& s, const BodyPoint& p) {
   return s.y.p_W[p.mass] + s.y.q_WB[p.mass] * p.offset_B;
 }
 
+// --- per-mass readings over lanes of four masses ---------------------------
+// The accelerometer reading, its lag filter and both peaks, for masses
+// [i, i + W) (W = 4 for D4, 1 for double, the same IEEE operations either
+// way: lanes.h). Peaks rise rarely, so a rise is booked lane by lane.
+template <class T>
+OPENKRASH_LANE_INLINE T LoadAt(const std::vector<double>& a, int i) {
+  if constexpr (std::is_same_v<T, double>) {
+    return a[i];
+  } else {
+    T v;
+    __builtin_memcpy(&v, a.data() + i, sizeof v);
+    return v;
+  }
+}
+template <class T>
+OPENKRASH_LANE_INLINE void StoreAt(std::vector<double>& a, int i, const T& v) {
+  if constexpr (std::is_same_v<T, double>) {
+    a[i] = v;
+  } else {
+    __builtin_memcpy(a.data() + i, &v, sizeof v);
+  }
+}
+template <class T>
+OPENKRASH_LANE_INLINE T Element(const std::vector<Vec3>& a, int i, int o) {
+  if constexpr (std::is_same_v<T, double>) {
+    return a[i][o];
+  } else {
+    return T{a[i][o], a[i + 1][o], a[i + 2][o], a[i + 3][o]};
+  }
+}
+template <class T>
+OPENKRASH_LANE_INLINE void PutV(std::vector<Vec3>& a, int i, const lanes::V3<T>& v) {
+  for (int l = 0; l < lanes::Width<T>::value; ++l)
+    a[i + l] = Vec3(lanes::At(v.x, l), lanes::At(v.y, l), lanes::At(v.z, l));
+}
+template <class T>
+OPENKRASH_LANE_INLINE bool Any(const T& c) {
+  if constexpr (std::is_same_v<T, bool>) {
+    return c;
+  } else {
+    return (c[0] | c[1] | c[2] | c[3]) != 0;
+  }
+}
+
+template <class T>
+OPENKRASH_LANE_INLINE void Readings(int i, const Model& m, const State& s, const Workspace& ws,
+                                    double decay, double ramp, Monitors& mon) {
+  constexpr int W = lanes::Width<T>::value;
+  // Accelerometer: specific force (kinematic minus gravity), body axes.
+  lanes::M3<T> R;
+  for (int k = 0; k < 9; ++k) R.m[k] = LoadAt<T>(ws.R_WB[k], i);
+  const lanes::V3<T> a{Element<T>(s.f.a_W, i, 0) - 0.0, Element<T>(s.f.a_W, i, 1) - 0.0,
+                       Element<T>(s.f.a_W, i, 2) - m.gravity};
+  const lanes::V3<T> ab = lanes::MulT(R, a);
+  PutV(mon.accel_B, i, ab);
+  // Peaks compared squared against the peak in the model's units; the
+  // root and the conversion to g only when a peak rises.
+  const T a2 = lanes::Dot(ab, ab);
+  const auto rise = a2 > LoadAt<T>(mon.peak_accel2, i);
+  if (Any(rise))
+    for (int l = 0; l < W; ++l) {
+      const double v = lanes::At(a2, l);
+      if (v > mon.peak_accel2[i + l]) {
+        mon.peak_accel2[i + l] = v;
+        mon.peak_accel_g[i + l] = std::sqrt(v) / m.g_unit;
+        mon.peak_accel_t[i + l] = s.t;
+      }
+    }
+  // Lag filter (LagFilter::Step): y1 = x1 + (y0 - x0) E - (x1 - x0) ramp.
+  const T* x[3] = {&ab.x, &ab.y, &ab.z};
+  T y[3];
+  for (int k = 0; k < 3; ++k) {
+    const T x0 = LoadAt<T>(mon.lag_x[k], i);
+    y[k] = *x[k] + (LoadAt<T>(mon.lag_y[k], i) - x0) * decay - (*x[k] - x0) * ramp;
+    StoreAt(mon.lag_y[k], i, y[k]);
+    StoreAt(mon.lag_x[k], i, *x[k]);
+  }
+  const lanes::V3<T> lagged{y[0], y[1], y[2]};
+  PutV(mon.accel_lag_B, i, lagged);
+  const T l2 = lanes::Dot(lagged, lagged);
+  const auto lrise = l2 > LoadAt<T>(mon.peak_lag2, i);
+  if (Any(lrise))
+    for (int l = 0; l < W; ++l) {
+      const double v = lanes::At(l2, l);
+      if (v > mon.peak_lag2[i + l]) {
+        mon.peak_lag2[i + l] = v;
+        mon.peak_lag_g[i + l] = std::sqrt(v) / m.g_unit;
+        mon.peak_lag_t[i + l] = s.t;
+      }
+    }
+}
+
+template <class T>
+OPENKRASH_LANE_INLINE void ReadingsPass(const Model& m, const State& s, const Workspace& ws,
+                                        double decay, double ramp, Monitors& mon) {
+  int i = 0;
+  for (; i + lanes::kWidth <= m.nmass; i += lanes::kWidth)
+    Readings<T>(i, m, s, ws, decay, ramp, mon);
+  for (; i < m.nmass; ++i) Readings<double>(i, m, s, ws, decay, ramp, mon);
+}
+__attribute__((target("avx2"))) void ReadingsAvx2(const Model& m, const State& s,
+                                                  const Workspace& ws, double decay, double ramp,
+                                                  Monitors& mon) {
+  ReadingsPass<lanes::D4>(m, s, ws, decay, ramp, mon);
+}
+void ReadingsSse2(const Model& m, const State& s, const Workspace& ws, double decay, double ramp,
+                  Monitors& mon) {
+  ReadingsPass<lanes::D4>(m, s, ws, decay, ramp, mon);
+}
+
 }  // namespace
 
 void Monitors::Init(const Model& m, const State& s) {
@@ -78,14 +194,12 @@ void Monitors::Init(const Model& m, const State& s) {
   }
 
   // Lag filters start at rest on the first reading.
-  const double tau = LagTau(m);
-  lag.clear();
-  lag.reserve(3 * n);
-  for (int i = 0; i < n; ++i)
-    for (int a = 0; a < 3; ++a) {
-      lag.emplace_back(tau);
-      lag.back().Reset(accel_B[i][a]);
-    }
+  lag = LagFilter(LagTau(m));
+  for (int a = 0; a < 3; ++a) {
+    lag_y[a].resize(n);
+    lag_x[a].resize(n);
+    for (int i = 0; i < n; ++i) lag_y[a][i] = lag_x[a][i] = accel_B[i][a];
+  }
   accel_lag_B = accel_B;
   peak_lag_g = peak_accel_g;
   peak_lag2 = peak_accel2;
@@ -206,32 +320,16 @@ void Monitors::UpdateCg(const Model& m, const State& s) {
 }
 
 void Monitors::Update(const Model& m, const State& s, const Workspace& ws) {
-  const Vec3 g_W(0, 0, m.gravity);
-  const double dt = m.dt;
+  double decay, ramp;
+  lag.Gains(m.dt, &decay, &ramp);
+  if (lanes::CpuHasAvx2()) ReadingsAvx2(m, s, ws, decay, ramp, *this);
+  else ReadingsSse2(m, s, ws, decay, ramp, *this);
   const bool record = hist_n < hist_cap;
-  for (int i = 0; i < m.nmass; ++i) {
-    // Accelerometer: specific force (kinematic minus gravity), body axes.
-    accel_B[i] = ws.R(i).transpose() * (s.f.a_W[i] - g_W);
-    // Peaks compared squared against the peak in the model's units; the
-    // root and the conversion to g only when a peak rises.
-    const double a2 = accel_B[i].squaredNorm();
-    if (a2 > peak_accel2[i]) {
-      peak_accel2[i] = a2;
-      peak_accel_g[i] = std::sqrt(a2) / m.g_unit;
-      peak_accel_t[i] = s.t;
-    }
-    for (int a = 0; a < 3; ++a) accel_lag_B[i][a] = lag[3 * i + a].Step(accel_B[i][a], dt);
-    const double l2 = accel_lag_B[i].squaredNorm();
-    if (l2 > peak_lag2[i]) {
-      peak_lag2[i] = l2;
-      peak_lag_g[i] = std::sqrt(l2) / m.g_unit;
-      peak_lag_t[i] = s.t;
-    }
-    const int slot = mass_record[i];
-    if (record && slot >= 0)
-      for (int a = 0; a < 3; ++a) hist[(slot * 3 + a) * hist_cap + hist_n] = accel_B[i][a];
+  if (record) {
+    for (size_t k = 0; k < record_mass.size(); ++k)
+      for (int a = 0; a < 3; ++a) hist[(k * 3 + a) * hist_cap + hist_n] = accel_B[record_mass[k]][a];
+    ++hist_n;
   }
-  if (record) ++hist_n;
 
   const AuxiliaryModel& aux = m.aux;
   for (int o = 0; o < aux.noccupant; ++o) {

@@ -79,9 +79,13 @@ class Monitors {
   std::vector<Vec3> accel_B;
   std::vector<double> peak_accel_g, peak_accel_t;
   std::vector<double> peak_accel2;  // the same peak, squared, model units
-  // Online first-order lag filter of the reading (3 per mass), its value and
-  // the peak of its magnitude.
-  std::vector<LagFilter> lag;
+  // Online first-order lag filter of the reading (3 per mass, one tau), its
+  // value and the peak of its magnitude. The filters' states are arrays per
+  // axis over the masses (lag_y output, lag_x previous input), stepped
+  // four masses at a time with the gains of `lag` (LagFilter::Step's
+  // arithmetic exactly).
+  LagFilter lag{0.0};
+  std::array<std::vector<double>, 3> lag_y, lag_x;
   std::vector<Vec3> accel_lag_B;
   std::vector<double> peak_lag_g, peak_lag_t;
   std::vector<double> peak_lag2;
