@@ -48,6 +48,13 @@ class Compiler {
     PackBeamBlocks(m_);
     m_.mass_inv_m.resize(m_.nmass);
     for (int i = 0; i < m_.nmass; ++i) m_.mass_inv_m[i] = 1.0 / m_.mass_m[i];
+    m_.mass_kinematic.clear();
+    m_.mass_with_power.clear();
+    for (int i = 0; i < m_.nmass; ++i) {
+      const bool kinematic = m_.mass_kind[i] != MassKind::kFree;
+      if (kinematic) m_.mass_kinematic.push_back(i);
+      if (kinematic || m_.mass_lift_W[i] != Vec3::Zero()) m_.mass_with_power.push_back(i);
+    }
     for (int k = 0; k < 9; ++k) {
       m_.mass_I_soa[k].resize(m_.nmass);
       m_.mass_Iinv_soa[k].resize(m_.nmass);

@@ -153,8 +153,7 @@ void NewtonEulerSse2(const Model& m, const BodyStates& y, BodyRates& f, const Wo
 }  // namespace
 
 void ApplyKinematicMasses(const Model& m, double t, BodyStates& y) {
-  for (int i = 0; i < m.nmass; ++i) {
-    if (m.mass_kind[i] == MassKind::kFree) continue;
+  for (const int i : m.mass_kinematic) {
     y.q_WB[i] = m.init_q[i];
     y.w_B[i].setZero();
     if (m.mass_kind[i] == MassKind::kFixed) {
@@ -203,7 +202,8 @@ void ComputeAccelerations(const Model& m, double t, const BodyStates& y,
 
   if (avx2) NewtonEulerAvx2(m, y, f, ws);
   else NewtonEulerSse2(m, y, f, ws);
-  for (int i = 0; i < m.nmass; ++i) {
+  // Free masses without lift add nothing (0 . v).
+  for (const int i : m.mass_with_power) {
     if (m.mass_kind[i] != MassKind::kFree) {
       // Loads the structure puts on a driven mass; minus their power is
       // the work the drive does on the structure.

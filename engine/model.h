@@ -71,6 +71,10 @@ struct Model {
   // element of four masses with one vector load. Set by Compile().
   std::array<std::vector<double>, 9> mass_I_soa, mass_Iinv_soa;
   std::vector<MassKind> mass_kind;
+  // Masses that are not free (fixed, prescribed), and those that are not
+  // free or carry lift, in index order: the per-step loops that only such
+  // masses need (kinematics, external power) walk these. Set by Compile().
+  std::vector<int> mass_kinematic, mass_with_power;
   std::vector<MassRole> mass_role;
   std::vector<Vec3> mass_lift_W;       // constant lift force, ground axes
   std::vector<int> mass_accel_table;   // index into prescribed, -1 none
