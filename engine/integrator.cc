@@ -1,5 +1,6 @@
 #include "engine/integrator.h"
 
+#include <type_traits>
 #include <utility>
 
 #include "engine/dynamics.h"
@@ -35,42 +36,72 @@ OPENKRASH_LANE_INLINE void Elements(const std::vector<E>& a, int i, const double
   for (int l = 0; l < W; ++l) p[l] = a[i + l].data();
 }
 
-template <class T>
+// kT: move D4 lanes by transposes (lane_vec.h) instead of gathers and
+// per-lane stores; the AVX-512VL clone does.
+template <class T, bool kT>
 OPENKRASH_LANE_INLINE lanes::V3<T> LoadV(const std::vector<Vec3>& a, int i) {
-  const double* p[lanes::Width<T>::value];
-  Elements(a, i, p);
-  return {lanes::Gather<T>(p, 0), lanes::Gather<T>(p, 1), lanes::Gather<T>(p, 2)};
+  if constexpr (kT && !std::is_same_v<T, double>) {
+    return lanes::LoadAos3(a[i].data());
+  } else {
+    const double* p[lanes::Width<T>::value];
+    Elements(a, i, p);
+    return {lanes::Gather<T>(p, 0), lanes::Gather<T>(p, 1), lanes::Gather<T>(p, 2)};
+  }
 }
-template <class T>
+template <bool kT, class T>
 OPENKRASH_LANE_INLINE void StoreV(std::vector<Vec3>& a, int i, const lanes::V3<T>& v) {
-  for (int l = 0; l < lanes::Width<T>::value; ++l) a[i + l] = Vec3(At(v.x, l), At(v.y, l), At(v.z, l));
+  if constexpr (kT && !std::is_same_v<T, double>) {
+    lanes::StoreAos3(a[i].data(), v);
+  } else {
+    for (int l = 0; l < lanes::Width<T>::value; ++l) a[i + l] = Vec3(At(v.x, l), At(v.y, l), At(v.z, l));
+  }
 }
 // Eigen keeps quaternion (and ws.qdot) coefficients as x, y, z, w.
-template <class T>
+template <class T, bool kT>
 OPENKRASH_LANE_INLINE lanes::Q4<T> LoadXyzw(const double* const* p) {
-  return {lanes::Gather<T>(p, 3), lanes::Gather<T>(p, 0), lanes::Gather<T>(p, 1),
-          lanes::Gather<T>(p, 2)};
+  if constexpr (kT && !std::is_same_v<T, double>) {
+    T c[4];
+    lanes::LoadAos4(p[0], c);  // p[l] = p[0] + 4 l: consecutive elements
+    return {c[3], c[0], c[1], c[2]};
+  } else {
+    return {lanes::Gather<T>(p, 3), lanes::Gather<T>(p, 0), lanes::Gather<T>(p, 1),
+            lanes::Gather<T>(p, 2)};
+  }
 }
-template <class T>
+template <bool kT, class T>
+OPENKRASH_LANE_INLINE void StoreXyzw(double* p, const lanes::Q4<T>& q) {
+  if constexpr (kT && !std::is_same_v<T, double>) {
+    const T c[4] = {q.x, q.y, q.z, q.w};
+    lanes::StoreAos4(p, c);
+  } else {
+    for (int l = 0; l < lanes::Width<T>::value; ++l) {
+      double* e = p + 4 * l;
+      e[0] = At(q.x, l), e[1] = At(q.y, l), e[2] = At(q.z, l), e[3] = At(q.w, l);
+    }
+  }
+}
+static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Quat) == 4 * sizeof(double) &&
+                  sizeof(Eigen::Vector4d) == 4 * sizeof(double),
+              "arrays of these are consecutive doubles");
+template <class T, bool kT>
 OPENKRASH_LANE_INLINE lanes::Q4<T> LoadQ(const std::vector<Quat>& a, int i) {
   const double* p[lanes::Width<T>::value];
   for (int l = 0; l < lanes::Width<T>::value; ++l) p[l] = a[i + l].coeffs().data();
-  return LoadXyzw<T>(p);
+  return LoadXyzw<T, kT>(p);
 }
-template <class T>
+template <bool kT, class T>
 OPENKRASH_LANE_INLINE void StoreQ(std::vector<Quat>& a, int i, const lanes::Q4<T>& q) {
-  for (int l = 0; l < lanes::Width<T>::value; ++l) a[i + l] = Quat(At(q.w, l), At(q.x, l), At(q.y, l), At(q.z, l));
+  StoreXyzw<kT>(a[i].coeffs().data(), q);
 }
-template <class T>
+template <class T, bool kT>
 OPENKRASH_LANE_INLINE lanes::Q4<T> LoadQdot(const std::vector<Eigen::Vector4d>& a, int i) {
   const double* p[lanes::Width<T>::value];
   Elements(a, i, p);
-  return LoadXyzw<T>(p);
+  return LoadXyzw<T, kT>(p);
 }
-template <class T>
+template <bool kT, class T>
 OPENKRASH_LANE_INLINE void StoreQdot(std::vector<Eigen::Vector4d>& a, int i, const lanes::Q4<T>& q) {
-  for (int l = 0; l < lanes::Width<T>::value; ++l)
-    a[i + l] = Eigen::Vector4d(At(q.x, l), At(q.y, l), At(q.z, l), At(q.w, l));
+  StoreXyzw<kT>(a[i].data(), q);
 }
 
 template <class T>
@@ -85,24 +116,24 @@ OPENKRASH_LANE_INLINE lanes::Q4<T> QDot(const lanes::Q4<T>& q, const lanes::V3<T
 }
 
 // u_p = u(t - Δt) + 2Δt u̇(t) for masses [i, i + W).
-template <class T>
+template <class T, bool kT>
 OPENKRASH_LANE_INLINE void Predict(int i, double h, const State& s, Workspace& ws) {
   const T h2 = Bc<T>(2 * h);
   BodyStates& yp = ws.y_trial;
-  const lanes::Q4<T> qd = QDot(LoadQ<T>(s.y.q_WB, i), LoadV<T>(s.y.w_B, i));
-  StoreQdot(ws.qdot, i, qd);  // the corrector's u̇(t) for the attitude
-  StoreV(yp.p_W, i, Axpy(LoadV<T>(s.y_prev.p_W, i), h2, LoadV<T>(s.y.v_W, i)));
-  StoreV(yp.v_W, i, Axpy(LoadV<T>(s.y_prev.v_W, i), h2, LoadV<T>(s.f.a_W, i)));
-  StoreV(yp.w_B, i, Axpy(LoadV<T>(s.y_prev.w_B, i), h2, LoadV<T>(s.f.dw_B, i)));
-  const lanes::Q4<T> q0 = LoadQ<T>(s.y_prev.q_WB, i);
-  StoreQ(yp.q_WB, i,
+  const lanes::Q4<T> qd = QDot(LoadQ<T, kT>(s.y.q_WB, i), LoadV<T, kT>(s.y.w_B, i));
+  StoreQdot<kT>(ws.qdot, i, qd);  // the corrector's u̇(t) for the attitude
+  StoreV<kT>(yp.p_W, i, Axpy(LoadV<T, kT>(s.y_prev.p_W, i), h2, LoadV<T, kT>(s.y.v_W, i)));
+  StoreV<kT>(yp.v_W, i, Axpy(LoadV<T, kT>(s.y_prev.v_W, i), h2, LoadV<T, kT>(s.f.a_W, i)));
+  StoreV<kT>(yp.w_B, i, Axpy(LoadV<T, kT>(s.y_prev.w_B, i), h2, LoadV<T, kT>(s.f.dw_B, i)));
+  const lanes::Q4<T> q0 = LoadQ<T, kT>(s.y_prev.q_WB, i);
+  StoreQ<kT>(yp.q_WB, i,
          Normalized(lanes::Q4<T>{q0.w + h2 * qd.w, q0.x + h2 * qd.x, q0.y + h2 * qd.y,
                               q0.z + h2 * qd.z}));
 }
 
 // u_c = u(t) + Δt/2 (u̇(t+Δt) + u̇(t)); u(t+Δt) = 0.8 u_c + 0.2 u_p, into
 // s.y_prev (u(t - Δt) is no longer needed).
-template <class T>
+template <class T, bool kT>
 OPENKRASH_LANE_INLINE void Correct(int i, double h, State& s, const Workspace& ws) {
   const T hh = Bc<T>(0.5 * h);
   const BodyStates& yp = ws.y_trial;
@@ -110,47 +141,55 @@ OPENKRASH_LANE_INLINE void Correct(int i, double h, State& s, const Workspace& w
   auto blend = [](const lanes::V3<T>& c, const lanes::V3<T>& p) {
     return lanes::Scale(Bc<T>(0.8), c) + lanes::Scale(Bc<T>(0.2), p);
   };
-  const lanes::V3<T> v = LoadV<T>(s.y.v_W, i);
-  const lanes::V3<T> pc = Axpy(LoadV<T>(s.y.p_W, i), hh, LoadV<T>(yp.v_W, i) + v);
-  const lanes::V3<T> vc = Axpy(v, hh, LoadV<T>(ws.f_trial.a_W, i) + LoadV<T>(s.f.a_W, i));
+  const lanes::V3<T> v = LoadV<T, kT>(s.y.v_W, i);
+  const lanes::V3<T> pc = Axpy(LoadV<T, kT>(s.y.p_W, i), hh, LoadV<T, kT>(yp.v_W, i) + v);
+  const lanes::V3<T> vc = Axpy(v, hh, LoadV<T, kT>(ws.f_trial.a_W, i) + LoadV<T, kT>(s.f.a_W, i));
   const lanes::V3<T> wc =
-      Axpy(LoadV<T>(s.y.w_B, i), hh, LoadV<T>(ws.f_trial.dw_B, i) + LoadV<T>(s.f.dw_B, i));
-  const lanes::Q4<T> qp = LoadQ<T>(yp.q_WB, i);
-  const lanes::Q4<T> dp = QDot(qp, LoadV<T>(yp.w_B, i));
-  const lanes::Q4<T> d0 = LoadQdot<T>(ws.qdot, i);
-  const lanes::Q4<T> q = LoadQ<T>(s.y.q_WB, i);
+      Axpy(LoadV<T, kT>(s.y.w_B, i), hh, LoadV<T, kT>(ws.f_trial.dw_B, i) + LoadV<T, kT>(s.f.dw_B, i));
+  const lanes::Q4<T> qp = LoadQ<T, kT>(yp.q_WB, i);
+  const lanes::Q4<T> dp = QDot(qp, LoadV<T, kT>(yp.w_B, i));
+  const lanes::Q4<T> d0 = LoadQdot<T, kT>(ws.qdot, i);
+  const lanes::Q4<T> q = LoadQ<T, kT>(s.y.q_WB, i);
   const lanes::Q4<T> qc{q.w + hh * (dp.w + d0.w), q.x + hh * (dp.x + d0.x), q.y + hh * (dp.y + d0.y),
                      q.z + hh * (dp.z + d0.z)};
-  StoreV(yn.p_W, i, blend(pc, LoadV<T>(yp.p_W, i)));
-  StoreV(yn.v_W, i, blend(vc, LoadV<T>(yp.v_W, i)));
-  StoreV(yn.w_B, i, blend(wc, LoadV<T>(yp.w_B, i)));
-  StoreQ(yn.q_WB, i,
+  StoreV<kT>(yn.p_W, i, blend(pc, LoadV<T, kT>(yp.p_W, i)));
+  StoreV<kT>(yn.v_W, i, blend(vc, LoadV<T, kT>(yp.v_W, i)));
+  StoreV<kT>(yn.w_B, i, blend(wc, LoadV<T, kT>(yp.w_B, i)));
+  StoreQ<kT>(yn.q_WB, i,
          Normalized(lanes::Q4<T>{0.8 * qc.w + 0.2 * qp.w, 0.8 * qc.x + 0.2 * qp.x,
                               0.8 * qc.y + 0.2 * qp.y, 0.8 * qc.z + 0.2 * qp.z}));
 }
 
-template <bool kPredict>
+template <bool kPredict, bool kT>
 OPENKRASH_LANE_INLINE void KrashPass(const Model& m, State& s, Workspace& ws) {
   const int n = m.nmass;
   int i = 0;
   for (; i + lanes::kWidth <= n; i += lanes::kWidth) {
-    if constexpr (kPredict) Predict<lanes::D4>(i, m.dt, s, ws);
-    else Correct<lanes::D4>(i, m.dt, s, ws);
+    if constexpr (kPredict) Predict<lanes::D4, kT>(i, m.dt, s, ws);
+    else Correct<lanes::D4, kT>(i, m.dt, s, ws);
   }
   for (; i < n; ++i) {
-    if constexpr (kPredict) Predict<double>(i, m.dt, s, ws);
-    else Correct<double>(i, m.dt, s, ws);
+    if constexpr (kPredict) Predict<double, kT>(i, m.dt, s, ws);
+    else Correct<double, kT>(i, m.dt, s, ws);
   }
 }
 
+__attribute__((target("avx512f,avx512vl"))) void PredictAvx512(const Model& m, State& s,
+                                                                Workspace& ws) {
+  KrashPass<true, true>(m, s, ws);
+}
+__attribute__((target("avx512f,avx512vl"))) void CorrectAvx512(const Model& m, State& s,
+                                                                Workspace& ws) {
+  KrashPass<false, true>(m, s, ws);
+}
 __attribute__((target("avx2"))) void PredictAvx2(const Model& m, State& s, Workspace& ws) {
-  KrashPass<true>(m, s, ws);
+  KrashPass<true, false>(m, s, ws);
 }
 __attribute__((target("avx2"))) void CorrectAvx2(const Model& m, State& s, Workspace& ws) {
-  KrashPass<false>(m, s, ws);
+  KrashPass<false, false>(m, s, ws);
 }
-void PredictSse2(const Model& m, State& s, Workspace& ws) { KrashPass<true>(m, s, ws); }
-void CorrectSse2(const Model& m, State& s, Workspace& ws) { KrashPass<false>(m, s, ws); }
+void PredictSse2(const Model& m, State& s, Workspace& ws) { KrashPass<true, false>(m, s, ws); }
+void CorrectSse2(const Model& m, State& s, Workspace& ws) { KrashPass<false, false>(m, s, ws); }
 
 }  // namespace
 
@@ -194,15 +233,17 @@ void StepKrash(const Model& m, State& s, Workspace& ws) {
   }
 
   // Predictor.
-  const bool avx2 = lanes::CpuHasAvx2();
-  if (avx2) PredictAvx2(m, s, ws);
+  const bool avx512 = lanes::CpuHasAvx512vl(), avx2 = lanes::CpuHasAvx2();
+  if (avx512) PredictAvx512(m, s, ws);
+  else if (avx2) PredictAvx2(m, s, ws);
   else PredictSse2(m, s, ws);
   ApplyKinematicMasses(m, s.t + h, yp);
   ComputeAccelerations(m, s.t + h, yp, s.h, h, ws.h_trial, ws.f_trial, ws, Evaluation::kTrial);
 
   // Corrector and blend, written over y(t-Δt), which is no longer needed.
   BodyStates& yn = s.y_prev;
-  if (avx2) CorrectAvx2(m, s, ws);
+  if (avx512) CorrectAvx512(m, s, ws);
+  else if (avx2) CorrectAvx2(m, s, ws);
   else CorrectSse2(m, s, ws);
   ApplyKinematicMasses(m, s.t + h, yn);
   std::swap(s.y, s.y_prev);  // y = y(t+Δt), y_prev = y(t)

@@ -82,6 +82,58 @@ OPENKRASH_LANE_INLINE Q4<T> Normalized(const Q4<T>& q) {
   return {inv * q.w, inv * q.x, inv * q.y, inv * q.z};
 }
 
+// --- arrays of small vectors <-> lanes, by transposes ----------------------
+// Four consecutive 3-vectors (12 doubles at p: x y z x y z ...) as lanes,
+// and back, in three vector loads or stores and six two-register shuffles;
+// four consecutive 4-vectors by a 4x4 transpose. Pure data movement: the
+// values are those Gather and lane stores give. Worth it where a shuffle is
+// one instruction (AVX-512VL's vpermt2pd); with AVX2 alone it is not.
+OPENKRASH_LANE_INLINE D4 Load4(const double* p) {
+  D4 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+OPENKRASH_LANE_INLINE void Store4(double* p, const D4& v) { __builtin_memcpy(p, &v, sizeof v); }
+
+OPENKRASH_LANE_INLINE V3<D4> LoadAos3(const double* p) {
+  const D4 a = Load4(p), b = Load4(p + 4), c = Load4(p + 8);
+  // a = x0 y0 z0 x1, b = y1 z1 x2 y2, c = z2 x3 y3 z3
+  const D4 tx = __builtin_shuffle(a, b, M4{0, 3, 6, 7});  // x0 x1 x2 .
+  const D4 ty = __builtin_shuffle(a, b, M4{1, 4, 7, 0});  // y0 y1 y2 .
+  const D4 tz = __builtin_shuffle(a, b, M4{2, 5, 0, 0});  // z0 z1 . .
+  return {__builtin_shuffle(tx, c, M4{0, 1, 2, 5}), __builtin_shuffle(ty, c, M4{0, 1, 2, 6}),
+          __builtin_shuffle(tz, c, M4{0, 1, 4, 7})};
+}
+OPENKRASH_LANE_INLINE void StoreAos3(double* p, const V3<D4>& v) {
+  const D4 xy01 = __builtin_shuffle(v.x, v.y, M4{0, 4, 1, 5});  // x0 y0 x1 y1
+  const D4 yz12 = __builtin_shuffle(v.y, v.z, M4{1, 5, 2, 6});  // y1 z1 y2 z2
+  const D4 xy33 = __builtin_shuffle(v.x, v.y, M4{3, 7, 3, 7});  // x3 y3 x3 y3
+  Store4(p, __builtin_shuffle(xy01, v.z, M4{0, 1, 4, 2}));      // x0 y0 z0 x1
+  Store4(p + 4, __builtin_shuffle(yz12, v.x, M4{0, 1, 6, 2}));  // y1 z1 x2 y2
+  Store4(p + 8, __builtin_shuffle(xy33, v.z, M4{6, 0, 1, 7}));  // z2 x3 y3 z3
+}
+OPENKRASH_LANE_INLINE void LoadAos4(const double* p, D4 (&c)[4]) {
+  const D4 r0 = Load4(p), r1 = Load4(p + 4), r2 = Load4(p + 8), r3 = Load4(p + 12);
+  const D4 t0 = __builtin_shuffle(r0, r1, M4{0, 4, 2, 6});
+  const D4 t1 = __builtin_shuffle(r0, r1, M4{1, 5, 3, 7});
+  const D4 t2 = __builtin_shuffle(r2, r3, M4{0, 4, 2, 6});
+  const D4 t3 = __builtin_shuffle(r2, r3, M4{1, 5, 3, 7});
+  c[0] = __builtin_shuffle(t0, t2, M4{0, 1, 4, 5});
+  c[1] = __builtin_shuffle(t1, t3, M4{0, 1, 4, 5});
+  c[2] = __builtin_shuffle(t0, t2, M4{2, 3, 6, 7});
+  c[3] = __builtin_shuffle(t1, t3, M4{2, 3, 6, 7});
+}
+OPENKRASH_LANE_INLINE void StoreAos4(double* p, const D4 (&c)[4]) {
+  const D4 t0 = __builtin_shuffle(c[0], c[1], M4{0, 4, 2, 6});
+  const D4 t1 = __builtin_shuffle(c[0], c[1], M4{1, 5, 3, 7});
+  const D4 t2 = __builtin_shuffle(c[2], c[3], M4{0, 4, 2, 6});
+  const D4 t3 = __builtin_shuffle(c[2], c[3], M4{1, 5, 3, 7});
+  Store4(p, __builtin_shuffle(t0, t2, M4{0, 1, 4, 5}));
+  Store4(p + 4, __builtin_shuffle(t1, t3, M4{0, 1, 4, 5}));
+  Store4(p + 8, __builtin_shuffle(t0, t2, M4{2, 3, 6, 7}));
+  Store4(p + 12, __builtin_shuffle(t1, t3, M4{2, 3, 6, 7}));
+}
+
 }  // namespace openkrash::lanes
 
 #pragma GCC diagnostic pop
