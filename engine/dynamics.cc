@@ -60,15 +60,24 @@ OPENKRASH_LANE_INLINE void Store(std::vector<double>& a, int i, const T& v) {
     __builtin_memcpy(a.data() + i, &v, sizeof v);
   }
 }
-template <class T>
+// kT: move D4 lanes by transposes (lane_vec.h), for the AVX-512VL clones.
+template <class T, bool kT>
 OPENKRASH_LANE_INLINE lanes::V3<T> LoadV3(const std::vector<Vec3>& a, int i) {
   const double* p = a.data()->data();
-  return {Strided<T>(p, 3, i, 0), Strided<T>(p, 3, i, 1), Strided<T>(p, 3, i, 2)};
+  if constexpr (kT && !std::is_same_v<T, double>) {
+    return lanes::LoadAos3(p + 3 * i);
+  } else {
+    return {Strided<T>(p, 3, i, 0), Strided<T>(p, 3, i, 1), Strided<T>(p, 3, i, 2)};
+  }
 }
-template <class T>
+template <bool kT, class T>
 OPENKRASH_LANE_INLINE void StoreV3(std::vector<Vec3>& a, int i, const lanes::V3<T>& v) {
   double* p = a.data()->data();
-  PutStrided(p, 3, i, 0, v.x), PutStrided(p, 3, i, 1, v.y), PutStrided(p, 3, i, 2, v.z);
+  if constexpr (kT && !std::is_same_v<T, double>) {
+    lanes::StoreAos3(p + 3 * i, v);
+  } else {
+    PutStrided(p, 3, i, 0, v.x), PutStrided(p, 3, i, 1, v.y), PutStrided(p, 3, i, 2, v.z);
+  }
 }
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Quat) == 4 * sizeof(double) &&
                   sizeof(Mat3) == 9 * sizeof(double),
@@ -76,11 +85,16 @@ static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Quat) == 4 * sizeof(d
 
 // R_WB from q_WB (Eigen's toRotationMatrix, operation for operation, so the
 // matrices are those Eigen gives) and w_W = R_WB w_B.
-template <class T>
+template <class T, bool kT>
 OPENKRASH_LANE_INLINE void Rotations(int i, const BodyStates& y, Workspace& ws) {
   const double* q = y.q_WB.data()->coeffs().data();  // x y z w per mass
-  const T x = Strided<T>(q, 4, i, 0), yq = Strided<T>(q, 4, i, 1), z = Strided<T>(q, 4, i, 2),
-          w = Strided<T>(q, 4, i, 3);
+  T c[4];
+  if constexpr (kT && !std::is_same_v<T, double>) {
+    lanes::LoadAos4(q + 4 * i, c);
+  } else {
+    for (int k = 0; k < 4; ++k) c[k] = Strided<T>(q, 4, i, k);
+  }
+  const T x = c[0], yq = c[1], z = c[2], w = c[3];
   const T tx = 2.0 * x, ty = 2.0 * yq, tz = 2.0 * z;
   const T twx = tx * w, twy = ty * w, twz = tz * w;
   const T txx = tx * x, txy = ty * x, txz = tz * x;
@@ -89,19 +103,19 @@ OPENKRASH_LANE_INLINE void Rotations(int i, const BodyStates& y, Workspace& ws) 
                         txy + twz, 1.0 - (txx + tzz), tyz - twx,   //
                         txz - twy, tyz + twx, 1.0 - (txx + tyy)}};
   for (int k = 0; k < 9; ++k) Store(ws.R_WB[k], i, R.m[k]);
-  StoreV3(ws.w_W, i, lanes::Mul(R, LoadV3<T>(y.w_B, i)));
+  StoreV3<kT>(ws.w_W, i, lanes::Mul(R, LoadV3<T, kT>(y.w_B, i)));
 }
 
 // Newton (ground axes) and Euler (body axes, full inertia tensor), as if
 // every mass were free; ComputeAccelerations then sets the kinematic ones.
-template <class T>
+template <class T, bool kT>
 OPENKRASH_LANE_INLINE void NewtonEuler(int i, const Model& m, const BodyStates& y, BodyRates& f,
                                        const Workspace& ws) {
   const T inv_m = Load<T>(m.mass_inv_m, i);
-  const lanes::V3<T> F = LoadV3<T>(ws.force_W, i) + LoadV3<T>(m.mass_lift_W, i);
+  const lanes::V3<T> F = LoadV3<T, kT>(ws.force_W, i) + LoadV3<T, kT>(m.mass_lift_W, i);
   // + g_W = (0, 0, g) on every axis, as Eigen's vector sum does (x + 0
   // turns a -0 into +0).
-  StoreV3(f.a_W, i,
+  StoreV3<kT>(f.a_W, i,
           lanes::V3<T>{inv_m * F.x + Bc<T>(0.0), inv_m * F.y + Bc<T>(0.0),
                        inv_m * F.z + Bc<T>(m.gravity)});
   lanes::M3<T> R, I, Iinv;
@@ -110,44 +124,55 @@ OPENKRASH_LANE_INLINE void NewtonEuler(int i, const Model& m, const BodyStates& 
     I.m[k] = Load<T>(m.mass_I_soa[k], i);
     Iinv.m[k] = Load<T>(m.mass_Iinv_soa[k], i);
   }
-  const lanes::V3<T> M_B = lanes::MulT(R, LoadV3<T>(ws.torque_W, i));
-  const lanes::V3<T> w = LoadV3<T>(y.w_B, i);
-  StoreV3(f.dw_B, i, lanes::Mul(Iinv, M_B - lanes::Cross(w, lanes::Mul(I, w))));
+  const lanes::V3<T> M_B = lanes::MulT(R, LoadV3<T, kT>(ws.torque_W, i));
+  const lanes::V3<T> w = LoadV3<T, kT>(y.w_B, i);
+  StoreV3<kT>(f.dw_B, i, lanes::Mul(Iinv, M_B - lanes::Cross(w, lanes::Mul(I, w))));
 }
 
-template <class T>
+template <class T, bool kT>
 OPENKRASH_LANE_INLINE void RotationsPass(const Model& m, const BodyStates& y, Workspace& ws) {
   if (m.nmass == 0) return;
   std::fill_n(ws.force_W.data()->data(), 3 * m.nmass, 0.0);
   std::fill_n(ws.torque_W.data()->data(), 3 * m.nmass, 0.0);
   int i = 0;
   if constexpr (!std::is_same_v<T, double>)
-    for (; i + lanes::kWidth <= m.nmass; i += lanes::kWidth) Rotations<T>(i, y, ws);
-  for (; i < m.nmass; ++i) Rotations<double>(i, y, ws);
+    for (; i + lanes::kWidth <= m.nmass; i += lanes::kWidth) Rotations<T, kT>(i, y, ws);
+  for (; i < m.nmass; ++i) Rotations<double, kT>(i, y, ws);
 }
-template <class T>
+template <class T, bool kT>
 OPENKRASH_LANE_INLINE void NewtonEulerPass(const Model& m, const BodyStates& y, BodyRates& f,
                                            const Workspace& ws) {
   if (m.nmass == 0) return;
   int i = 0;
   if constexpr (!std::is_same_v<T, double>)
-    for (; i + lanes::kWidth <= m.nmass; i += lanes::kWidth) NewtonEuler<T>(i, m, y, f, ws);
-  for (; i < m.nmass; ++i) NewtonEuler<double>(i, m, y, f, ws);
+    for (; i + lanes::kWidth <= m.nmass; i += lanes::kWidth) NewtonEuler<T, kT>(i, m, y, f, ws);
+  for (; i < m.nmass; ++i) NewtonEuler<double, kT>(i, m, y, f, ws);
 }
 
+__attribute__((target("avx512f,avx512vl"))) void RotationsAvx512(const Model& m,
+                                                                  const BodyStates& y,
+                                                                  Workspace& ws) {
+  RotationsPass<lanes::D4, true>(m, y, ws);
+}
+__attribute__((target("avx512f,avx512vl"))) void NewtonEulerAvx512(const Model& m,
+                                                                    const BodyStates& y,
+                                                                    BodyRates& f,
+                                                                    const Workspace& ws) {
+  NewtonEulerPass<lanes::D4, true>(m, y, f, ws);
+}
 __attribute__((target("avx2"))) void RotationsAvx2(const Model& m, const BodyStates& y,
                                                    Workspace& ws) {
-  RotationsPass<lanes::D4>(m, y, ws);
+  RotationsPass<lanes::D4, false>(m, y, ws);
 }
 __attribute__((target("avx2"))) void NewtonEulerAvx2(const Model& m, const BodyStates& y,
                                                      BodyRates& f, const Workspace& ws) {
-  NewtonEulerPass<lanes::D4>(m, y, f, ws);
+  NewtonEulerPass<lanes::D4, false>(m, y, f, ws);
 }
 void RotationsSse2(const Model& m, const BodyStates& y, Workspace& ws) {
-  RotationsPass<lanes::D4>(m, y, ws);
+  RotationsPass<lanes::D4, false>(m, y, ws);
 }
 void NewtonEulerSse2(const Model& m, const BodyStates& y, BodyRates& f, const Workspace& ws) {
-  NewtonEulerPass<lanes::D4>(m, y, f, ws);
+  NewtonEulerPass<lanes::D4, false>(m, y, f, ws);
 }
 
 }  // namespace
@@ -176,8 +201,9 @@ void ComputeAccelerations(const Model& m, double t, const BodyStates& y,
                           const Histories& base, double dt, Histories& next,
                           BodyRates& f, Workspace& ws, Evaluation eval) {
   ws.time = t;
-  const bool avx2 = lanes::CpuHasAvx2();
-  if (avx2) RotationsAvx2(m, y, ws);
+  const bool avx512 = lanes::CpuHasAvx512vl(), avx2 = lanes::CpuHasAvx2();
+  if (avx512) RotationsAvx512(m, y, ws);
+  else if (avx2) RotationsAvx2(m, y, ws);
   else RotationsSse2(m, y, ws);
 
   ComputeBeamForces(m, y, base, dt, next, ws, eval);
@@ -200,7 +226,8 @@ void ComputeAccelerations(const Model& m, double t, const BodyStates& y,
     }
   }
 
-  if (avx2) NewtonEulerAvx2(m, y, f, ws);
+  if (avx512) NewtonEulerAvx512(m, y, f, ws);
+  else if (avx2) NewtonEulerAvx2(m, y, f, ws);
   else NewtonEulerSse2(m, y, f, ws);
   // Free masses without lift add nothing (0 . v).
   for (const int i : m.mass_with_power) {

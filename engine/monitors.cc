@@ -88,18 +88,26 @@ OPENKRASH_LANE_INLINE void StoreAt(std::vector<double>& a, int i, const T& v) {
     __builtin_memcpy(a.data() + i, &v, sizeof v);
   }
 }
-template <class T>
-OPENKRASH_LANE_INLINE T Element(const std::vector<Vec3>& a, int i, int o) {
+// kT: move D4 lanes by transposes (lane_vec.h), for the AVX-512VL clone.
+template <class T, bool kT>
+OPENKRASH_LANE_INLINE lanes::V3<T> GetV(const std::vector<Vec3>& a, int i) {
   if constexpr (std::is_same_v<T, double>) {
-    return a[i][o];
+    return {a[i][0], a[i][1], a[i][2]};
+  } else if constexpr (kT) {
+    return lanes::LoadAos3(a[i].data());
   } else {
-    return T{a[i][o], a[i + 1][o], a[i + 2][o], a[i + 3][o]};
+    auto e = [&](int o) { return T{a[i][o], a[i + 1][o], a[i + 2][o], a[i + 3][o]}; };
+    return {e(0), e(1), e(2)};
   }
 }
-template <class T>
+template <bool kT, class T>
 OPENKRASH_LANE_INLINE void PutV(std::vector<Vec3>& a, int i, const lanes::V3<T>& v) {
-  for (int l = 0; l < lanes::Width<T>::value; ++l)
-    a[i + l] = Vec3(lanes::At(v.x, l), lanes::At(v.y, l), lanes::At(v.z, l));
+  if constexpr (kT && !std::is_same_v<T, double>) {
+    lanes::StoreAos3(a[i].data(), v);
+  } else {
+    for (int l = 0; l < lanes::Width<T>::value; ++l)
+      a[i + l] = Vec3(lanes::At(v.x, l), lanes::At(v.y, l), lanes::At(v.z, l));
+  }
 }
 template <class T>
 OPENKRASH_LANE_INLINE bool Any(const T& c) {
@@ -110,17 +118,17 @@ OPENKRASH_LANE_INLINE bool Any(const T& c) {
   }
 }
 
-template <class T>
+template <class T, bool kT>
 OPENKRASH_LANE_INLINE void Readings(int i, const Model& m, const State& s, const Workspace& ws,
                                     double decay, double ramp, Monitors& mon) {
   constexpr int W = lanes::Width<T>::value;
   // Accelerometer: specific force (kinematic minus gravity), body axes.
   lanes::M3<T> R;
   for (int k = 0; k < 9; ++k) R.m[k] = LoadAt<T>(ws.R_WB[k], i);
-  const lanes::V3<T> a{Element<T>(s.f.a_W, i, 0) - 0.0, Element<T>(s.f.a_W, i, 1) - 0.0,
-                       Element<T>(s.f.a_W, i, 2) - m.gravity};
+  const lanes::V3<T> aw = GetV<T, kT>(s.f.a_W, i);
+  const lanes::V3<T> a{aw.x - 0.0, aw.y - 0.0, aw.z - m.gravity};
   const lanes::V3<T> ab = lanes::MulT(R, a);
-  PutV(mon.accel_B, i, ab);
+  PutV<kT>(mon.accel_B, i, ab);
   // Peaks compared squared against the peak in the model's units; the
   // root and the conversion to g only when a peak rises.
   const T a2 = lanes::Dot(ab, ab);
@@ -144,7 +152,7 @@ OPENKRASH_LANE_INLINE void Readings(int i, const Model& m, const State& s, const
     StoreAt(mon.lag_x[k], i, *x[k]);
   }
   const lanes::V3<T> lagged{y[0], y[1], y[2]};
-  PutV(mon.accel_lag_B, i, lagged);
+  PutV<kT>(mon.accel_lag_B, i, lagged);
   const T l2 = lanes::Dot(lagged, lagged);
   const auto lrise = l2 > LoadAt<T>(mon.peak_lag2, i);
   if (Any(lrise))
@@ -158,22 +166,27 @@ OPENKRASH_LANE_INLINE void Readings(int i, const Model& m, const State& s, const
     }
 }
 
-template <class T>
+template <class T, bool kT>
 OPENKRASH_LANE_INLINE void ReadingsPass(const Model& m, const State& s, const Workspace& ws,
                                         double decay, double ramp, Monitors& mon) {
   int i = 0;
   for (; i + lanes::kWidth <= m.nmass; i += lanes::kWidth)
-    Readings<T>(i, m, s, ws, decay, ramp, mon);
-  for (; i < m.nmass; ++i) Readings<double>(i, m, s, ws, decay, ramp, mon);
+    Readings<T, kT>(i, m, s, ws, decay, ramp, mon);
+  for (; i < m.nmass; ++i) Readings<double, kT>(i, m, s, ws, decay, ramp, mon);
+}
+__attribute__((target("avx512f,avx512vl"))) void ReadingsAvx512(const Model& m, const State& s,
+                                                                 const Workspace& ws, double decay,
+                                                                 double ramp, Monitors& mon) {
+  ReadingsPass<lanes::D4, true>(m, s, ws, decay, ramp, mon);
 }
 __attribute__((target("avx2"))) void ReadingsAvx2(const Model& m, const State& s,
                                                   const Workspace& ws, double decay, double ramp,
                                                   Monitors& mon) {
-  ReadingsPass<lanes::D4>(m, s, ws, decay, ramp, mon);
+  ReadingsPass<lanes::D4, false>(m, s, ws, decay, ramp, mon);
 }
 void ReadingsSse2(const Model& m, const State& s, const Workspace& ws, double decay, double ramp,
                   Monitors& mon) {
-  ReadingsPass<lanes::D4>(m, s, ws, decay, ramp, mon);
+  ReadingsPass<lanes::D4, false>(m, s, ws, decay, ramp, mon);
 }
 
 }  // namespace
@@ -322,7 +335,8 @@ void Monitors::UpdateCg(const Model& m, const State& s) {
 void Monitors::Update(const Model& m, const State& s, const Workspace& ws) {
   double decay, ramp;
   lag.Gains(m.dt, &decay, &ramp);
-  if (lanes::CpuHasAvx2()) ReadingsAvx2(m, s, ws, decay, ramp, *this);
+  if (lanes::CpuHasAvx512vl()) ReadingsAvx512(m, s, ws, decay, ramp, *this);
+  else if (lanes::CpuHasAvx2()) ReadingsAvx2(m, s, ws, decay, ramp, *this);
   else ReadingsSse2(m, s, ws, decay, ramp, *this);
   const bool record = hist_n < hist_cap;
   if (record) {
