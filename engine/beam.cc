@@ -188,7 +188,6 @@ struct LaneIO<double> {
   OPENKRASH_LANE_INLINE double Gather(const double* const* p, int o) const {
     return lanes::Gather<double>(p, o);
   }
-  OPENKRASH_LANE_INLINE double GatherAt(const double* a, const int* idx) const { return a[idx[0]]; }
 };
 template <>
 struct LaneIO<lanes::D4> {
@@ -200,9 +199,6 @@ struct LaneIO<lanes::D4> {
   OPENKRASH_LANE_INLINE lanes::D4 Gather(const double* const* p, int o) const {
     return lanes::Gather<lanes::D4>(p, o);
   }
-  OPENKRASH_LANE_INLINE lanes::D4 GatherAt(const double* a, const int* idx) const {
-    return lanes::D4{a[idx[0]], a[idx[1]], a[idx[2]], a[idx[3]]};
-  }
 };
 
 template <class T>
@@ -210,12 +206,9 @@ OPENKRASH_LANE_INLINE Vec3 Get(const bk::V3<T>& v, int l) {
   return Vec3(lanes::At(v.x, l), lanes::At(v.y, l), lanes::At(v.z, l));
 }
 
-// Per lane: the lane's end masses (a = end i) and pointers to their data;
-// rotation matrices are read from the workspace's per-element arrays.
+// Per lane: pointers to the data of the lane's beam ends (mass a = end i).
 template <int W>
 struct EndPointers {
-  const std::array<std::vector<double>, 9>* R = nullptr;
-  int ma[W], mb[W];
   const double *p_a[W], *p_b[W], *v_a[W], *v_b[W], *w_a[W], *w_b[W], *q_a[W], *q_b[W];
 };
 
@@ -223,8 +216,6 @@ template <int W>
 OPENKRASH_LANE_INLINE void PointEnds(const Model& m, const BodyStates& y, const Workspace& ws,
                                      int l, int b, EndPointers<W>& e) {
   const int ma = m.beam_mass_i[b], mb = m.beam_mass_j[b];
-  e.R = &ws.R_WB;
-  e.ma[l] = ma, e.mb[l] = mb;
   e.p_a[l] = y.p_W[ma].data(), e.p_b[l] = y.p_W[mb].data();
   e.v_a[l] = y.v_W[ma].data(), e.v_b[l] = y.v_W[mb].data();
   e.w_a[l] = ws.w_W[ma].data(), e.w_b[l] = ws.w_W[mb].data();
@@ -234,10 +225,6 @@ OPENKRASH_LANE_INLINE void PointEnds(const Model& m, const BodyStates& y, const 
 template <class T, int W>
 OPENKRASH_LANE_INLINE void GatherEnds(const LaneIO<T>& io, const EndPointers<W>& e,
                                       bk::PoseInput<T>& in) {
-  for (int k = 0; k < 9; ++k) {
-    in.R_a.m[k] = io.GatherAt((*e.R)[k].data(), e.ma);
-    in.R_b.m[k] = io.GatherAt((*e.R)[k].data(), e.mb);
-  }
   auto v3 = [&](const double* const* p) { return bk::V3<T>{io.Gather(p, 0), io.Gather(p, 1), io.Gather(p, 2)}; };
   auto q4 = [&](const double* const* p) {
     return bk::Q4<T>{io.Gather(p, 3), io.Gather(p, 0), io.Gather(p, 1), io.Gather(p, 2)};
@@ -246,6 +233,11 @@ OPENKRASH_LANE_INLINE void GatherEnds(const LaneIO<T>& io, const EndPointers<W>&
   in.v_a = v3(e.v_a), in.v_b = v3(e.v_b);
   in.w_a = v3(e.w_a), in.w_b = v3(e.w_b);
   in.q_a = q4(e.q_a), in.q_b = q4(e.q_b);
+  // The rotation matrices from the attitudes in registers, as the rotation
+  // pass computed ws.R_WB (lane_vec.h RotationMatrix: the same bits), which
+  // is cheaper than gathering their 18 elements.
+  in.R_a = lanes::RotationMatrix(in.q_a);
+  in.R_b = lanes::RotationMatrix(in.q_b);
 }
 
 // The beam's own constants from its block.

@@ -60,7 +60,8 @@ const char* DirectionName(int d);  // "x", "y", "z", "rx", "ry", "rz"
 
 // Beam loads for all beams at kinematics y. Reads the committed histories
 // `base` (beams, beams_nl), writes the advanced ones to `next` (same sizes), adds the
-// node loads to ws.force_W / ws.torque_W. ws.R_WB (Workspace::SetR) and ws.w_W must be set.
+// node loads to ws.force_W / ws.torque_W. ws.w_W must be set (the rotation
+// matrices come from y.q_WB).
 // A trial evaluation leaves linear beams' histories in `next`, their
 // energies and ws's per-beam outputs unwritten (see Evaluation).
 //

@@ -94,14 +94,7 @@ OPENKRASH_LANE_INLINE void Rotations(int i, const BodyStates& y, Workspace& ws) 
   } else {
     for (int k = 0; k < 4; ++k) c[k] = Strided<T>(q, 4, i, k);
   }
-  const T x = c[0], yq = c[1], z = c[2], w = c[3];
-  const T tx = 2.0 * x, ty = 2.0 * yq, tz = 2.0 * z;
-  const T twx = tx * w, twy = ty * w, twz = tz * w;
-  const T txx = tx * x, txy = ty * x, txz = tz * x;
-  const T tyy = ty * yq, tyz = tz * yq, tzz = tz * z;
-  const lanes::M3<T> R{{1.0 - (tyy + tzz), txy - twz, txz + twy,   //
-                        txy + twz, 1.0 - (txx + tzz), tyz - twx,   //
-                        txz - twy, tyz + twx, 1.0 - (txx + tyy)}};
+  const lanes::M3<T> R = lanes::RotationMatrix(lanes::Q4<T>{c[3], c[0], c[1], c[2]});
   for (int k = 0; k < 9; ++k) Store(ws.R_WB[k], i, R.m[k]);
   StoreV3<kT>(ws.w_W, i, lanes::Mul(R, LoadV3<T, kT>(y.w_B, i)));
 }

@@ -75,6 +75,19 @@ OPENKRASH_LANE_INLINE Q4<T> ConjMul(const Q4<T>& a, const Q4<T>& b) {
           a.w * b.z - a.x * b.y + a.y * b.x - a.z * b.w};
 }
 
+// The rotation matrix of a unit quaternion, Eigen's toRotationMatrix
+// operation for operation (so it is the matrix Eigen gives).
+template <class T>
+OPENKRASH_LANE_INLINE M3<T> RotationMatrix(const Q4<T>& q) {
+  const T tx = 2.0 * q.x, ty = 2.0 * q.y, tz = 2.0 * q.z;
+  const T twx = tx * q.w, twy = ty * q.w, twz = tz * q.w;
+  const T txx = tx * q.x, txy = ty * q.x, txz = tz * q.x;
+  const T tyy = ty * q.y, tyz = tz * q.y, tzz = tz * q.z;
+  return {{1.0 - (tyy + tzz), txy - twz, txz + twy,   //
+           txy + twz, 1.0 - (txx + tzz), tyz - twx,   //
+           txz - twy, tyz + twx, 1.0 - (txx + tyy)}};
+}
+
 // q / |q|: one division, then products.
 template <class T>
 OPENKRASH_LANE_INLINE Q4<T> Normalized(const Q4<T>& q) {

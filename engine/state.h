@@ -115,8 +115,9 @@ struct Workspace {
   BodyRates f_trial;
   // Rotation matrices of the state being evaluated, one array per element
   // (k = 3 row + column) over the masses: the lane passes of dynamics.cc
-  // write and read four masses' elements at once, the beam kernel gathers
-  // them per end. R(i) / SetR(i, R) for one mass.
+  // write and read four masses' elements at once; ground springs and the
+  // monitors read one mass's, R(i). (The beam kernel rebuilds them from
+  // the attitudes in its registers, the same bits.)
   std::array<std::vector<double>, 9> R_WB;
   Mat3 R(int i) const {
     Mat3 R;
