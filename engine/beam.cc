@@ -417,10 +417,12 @@ OPENKRASH_LANE_INLINE void BeamPassAs(const Model& m, const BodyStates& y,
   for (const Model::BeamBlock& blk : m.beam_blocks) {
     if constexpr (lanes::Width<T>::value == 1) {
       for (int l = 0; l < blk.n; ++l) LinearBlock<T, kCommit>(m, blk, l, 1, y, base, dt, next, ws);
-    } else if (blk.n <= 2) {
-      // A block of one or two beams (the last, partial one) runs its beams
-      // one by one: cheaper than a four-lane pass of mostly repeated lanes.
-      for (int l = 0; l < blk.n; ++l) LinearLane<kCommit>(m, blk, l, y, base, dt, next, ws);
+    } else if (blk.n == 1) {
+      // A last block of one beam runs it alone: a four-lane pass of one
+      // beam and three repeats costs about 1.1 scalar beams with AVX-512
+      // (perf of a 9-beam chain) and 1.5 with AVX2 (callgrind); two beams
+      // are cheaper as a pass.
+      LinearLane<kCommit>(m, blk, 0, y, base, dt, next, ws);
     } else {
       LinearBlock<T, kCommit>(m, blk, 0, blk.n, y, base, dt, next, ws);
     }
