@@ -420,8 +420,8 @@ OPENKRASH_LANE_INLINE void BeamPassAs(const Model& m, const BodyStates& y,
     } else if (blk.n == 1) {
       // A last block of one beam runs it alone: a four-lane pass of one
       // beam and three repeats costs about 1.1 scalar beams with AVX-512
-      // (perf of a 9-beam chain) and 1.5 with AVX2 (callgrind); two beams
-      // are cheaper as a pass.
+      // (perf of a 9-beam chain), and more with AVX2; two beams are
+      // cheaper as a pass.
       LinearLane<kCommit>(m, blk, 0, y, base, dt, next, ws);
     } else {
       LinearBlock<T, kCommit>(m, blk, 0, blk.n, y, base, dt, next, ws);
