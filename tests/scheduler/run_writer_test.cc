@@ -2,7 +2,10 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -114,4 +117,27 @@ TEST_CASE("a mass whose id has a slash gets its own escaped group with the "
   CHECK(f.ReadDoubles("/masses/fwd%2Fblock/position")[0] == 0.0);
   CHECK(f.ReadDoubles("/masses/fwd/position")[0] == 1.0);
   fs::remove_all(out.parent_path());
+}
+
+TEST_CASE("the same run gives the same file byte for byte on the SSE2, AVX2 "
+          "and AVX-512 code paths") {
+  // OPENKRASH_CPU caps the paths the engine picks (lanes.h); whatever this
+  // CPU lacks simply falls back, so the check is as wide as the CPU allows.
+  const std::string bin = OPENKRASH_BINARY;
+  const std::string model = std::string(OPENKRASH_SOURCE_DIR) + "/cases/section-drop.json";
+  const fs::path dir = Scratch("cpu");
+  fs::create_directories(dir);
+  auto run = [&](const char* cpu) {
+    const fs::path out = dir / (std::string(cpu) + ".h5");
+    const std::string cmd = "OPENKRASH_CPU=" + std::string(cpu) + " '" + bin + "' run '" + model +
+                            "' -o '" + out.string() + "' -q > /dev/null 2>&1";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    std::ifstream in(out, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string sse2 = run("sse2"), avx2 = run("avx2"), best = run("native");
+  REQUIRE(sse2.size() > 100000);
+  CHECK(sse2 == avx2);
+  CHECK(sse2 == best);
+  fs::remove_all(dir);
 }
