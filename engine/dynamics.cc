@@ -26,76 +26,30 @@ using lanes::Bc;
 // masses at a time. This made the two passes 3x cheaper than Eigen's
 // one-mass-at-a-time code (a prototype: 21 ns -> 7.8 ns per mass).
 
-// Element o of the W consecutive objects of `stride` doubles from a + i.
-template <class T>
-OPENKRASH_LANE_INLINE T Strided(const double* a, int stride, int i, int o);
-template <>
-OPENKRASH_LANE_INLINE double Strided<double>(const double* a, int stride, int i, int o) {
-  return a[stride * i + o];
-}
-template <>
-OPENKRASH_LANE_INLINE lanes::D4 Strided<lanes::D4>(const double* a, int stride, int i, int o) {
-  const double* p = a + stride * i + o;
-  return lanes::D4{p[0], p[stride], p[2 * stride], p[3 * stride]};
-}
-template <class T>
-OPENKRASH_LANE_INLINE void PutStrided(double* a, int stride, int i, int o, const T& v) {
-  for (int l = 0; l < lanes::Width<T>::value; ++l) a[stride * (i + l) + o] = lanes::At(v, l);
-}
-template <class T>
-OPENKRASH_LANE_INLINE T Load(const std::vector<double>& a, int i) {
-  if constexpr (std::is_same_v<T, double>) {
-    return a[i];
-  } else {
-    T v;
-    __builtin_memcpy(&v, a.data() + i, sizeof v);
-    return v;
-  }
-}
-template <class T>
-OPENKRASH_LANE_INLINE void Store(std::vector<double>& a, int i, const T& v) {
-  if constexpr (std::is_same_v<T, double>) {
-    a[i] = v;
-  } else {
-    __builtin_memcpy(a.data() + i, &v, sizeof v);
-  }
-}
 // kT: move D4 lanes by transposes (lane_vec.h), for the AVX-512VL clones.
+static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Quat) == 4 * sizeof(double),
+              "arrays of these are consecutive doubles");
 template <class T, bool kT>
 OPENKRASH_LANE_INLINE lanes::V3<T> LoadV3(const std::vector<Vec3>& a, int i) {
-  const double* p = a.data()->data();
-  if constexpr (kT && !std::is_same_v<T, double>) {
-    return lanes::LoadAos3(p + 3 * i);
-  } else {
-    return {Strided<T>(p, 3, i, 0), Strided<T>(p, 3, i, 1), Strided<T>(p, 3, i, 2)};
-  }
+  return lanes::LoadAos3<T, kT>(a.data()->data(), i);
 }
 template <bool kT, class T>
 OPENKRASH_LANE_INLINE void StoreV3(std::vector<Vec3>& a, int i, const lanes::V3<T>& v) {
-  double* p = a.data()->data();
-  if constexpr (kT && !std::is_same_v<T, double>) {
-    lanes::StoreAos3(p + 3 * i, v);
-  } else {
-    PutStrided(p, 3, i, 0, v.x), PutStrided(p, 3, i, 1, v.y), PutStrided(p, 3, i, 2, v.z);
-  }
+  lanes::StoreAos3<kT>(a.data()->data(), i, v);
 }
-static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Quat) == 4 * sizeof(double) &&
-                  sizeof(Mat3) == 9 * sizeof(double),
-              "arrays of these are read as plain doubles");
+template <class T>
+OPENKRASH_LANE_INLINE T Load(const std::vector<double>& a, int i) {
+  return lanes::LoadSoa<T>(a.data(), i);
+}
 
 // R_WB from q_WB (Eigen's toRotationMatrix, operation for operation, so the
 // matrices are those Eigen gives) and w_W = R_WB w_B.
 template <class T, bool kT>
 OPENKRASH_LANE_INLINE void Rotations(int i, const BodyStates& y, Workspace& ws) {
-  const double* q = y.q_WB.data()->coeffs().data();  // x y z w per mass
-  T c[4];
-  if constexpr (kT && !std::is_same_v<T, double>) {
-    lanes::LoadAos4(q + 4 * i, c);
-  } else {
-    for (int k = 0; k < 4; ++k) c[k] = Strided<T>(q, 4, i, k);
-  }
+  T c[4];  // x y z w
+  lanes::LoadAos4<T, kT>(y.q_WB.data()->coeffs().data(), i, c);
   const lanes::M3<T> R = lanes::RotationMatrix(lanes::Q4<T>{c[3], c[0], c[1], c[2]});
-  for (int k = 0; k < 9; ++k) Store(ws.R_WB[k], i, R.m[k]);
+  for (int k = 0; k < 9; ++k) lanes::StoreSoa(ws.R_WB[k].data(), i, R.m[k]);
   StoreV3<kT>(ws.w_W, i, lanes::Mul(R, LoadV3<T, kT>(y.w_B, i)));
 }
 

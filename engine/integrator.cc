@@ -1,6 +1,5 @@
 #include "engine/integrator.h"
 
-#include <type_traits>
 #include <utility>
 
 #include "engine/dynamics.h"
@@ -29,79 +28,46 @@ using lanes::Bc;
 // per-mass arithmetic is the same either way (lanes.h), so the tail and a
 // CPU without AVX2 give the numbers a batch would.
 
-// Pointers to the W consecutive elements [i, i + W) of an array of
-// fixed-size Eigen objects, for lanes::Gather.
-template <int W, class E>
-OPENKRASH_LANE_INLINE void Elements(const std::vector<E>& a, int i, const double* (&p)[W]) {
-  for (int l = 0; l < W; ++l) p[l] = a[i + l].data();
-}
-
-// kT: move D4 lanes by transposes (lane_vec.h) instead of gathers and
-// per-lane stores; the AVX-512VL clone does.
-template <class T, bool kT>
-OPENKRASH_LANE_INLINE lanes::V3<T> LoadV(const std::vector<Vec3>& a, int i) {
-  if constexpr (kT && !std::is_same_v<T, double>) {
-    return lanes::LoadAos3(a[i].data());
-  } else {
-    const double* p[lanes::Width<T>::value];
-    Elements(a, i, p);
-    return {lanes::Gather<T>(p, 0), lanes::Gather<T>(p, 1), lanes::Gather<T>(p, 2)};
-  }
-}
-template <bool kT, class T>
-OPENKRASH_LANE_INLINE void StoreV(std::vector<Vec3>& a, int i, const lanes::V3<T>& v) {
-  if constexpr (kT && !std::is_same_v<T, double>) {
-    lanes::StoreAos3(a[i].data(), v);
-  } else {
-    for (int l = 0; l < lanes::Width<T>::value; ++l) a[i + l] = Vec3(At(v.x, l), At(v.y, l), At(v.z, l));
-  }
-}
-// Eigen keeps quaternion (and ws.qdot) coefficients as x, y, z, w.
-template <class T, bool kT>
-OPENKRASH_LANE_INLINE lanes::Q4<T> LoadXyzw(const double* const* p) {
-  if constexpr (kT && !std::is_same_v<T, double>) {
-    T c[4];
-    lanes::LoadAos4(p[0], c);  // p[l] = p[0] + 4 l: consecutive elements
-    return {c[3], c[0], c[1], c[2]};
-  } else {
-    return {lanes::Gather<T>(p, 3), lanes::Gather<T>(p, 0), lanes::Gather<T>(p, 1),
-            lanes::Gather<T>(p, 2)};
-  }
-}
-template <bool kT, class T>
-OPENKRASH_LANE_INLINE void StoreXyzw(double* p, const lanes::Q4<T>& q) {
-  if constexpr (kT && !std::is_same_v<T, double>) {
-    const T c[4] = {q.x, q.y, q.z, q.w};
-    lanes::StoreAos4(p, c);
-  } else {
-    for (int l = 0; l < lanes::Width<T>::value; ++l) {
-      double* e = p + 4 * l;
-      e[0] = At(q.x, l), e[1] = At(q.y, l), e[2] = At(q.z, l), e[3] = At(q.w, l);
-    }
-  }
-}
+// Masses [i, i + W) of the state arrays as lanes (lane_vec.h LoadAos3 and
+// friends); kT: by transposes, for the AVX-512VL clone.
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Quat) == 4 * sizeof(double) &&
                   sizeof(Eigen::Vector4d) == 4 * sizeof(double),
               "arrays of these are consecutive doubles");
 template <class T, bool kT>
+OPENKRASH_LANE_INLINE lanes::V3<T> LoadV(const std::vector<Vec3>& a, int i) {
+  return lanes::LoadAos3<T, kT>(a.data()->data(), i);
+}
+template <bool kT, class T>
+OPENKRASH_LANE_INLINE void StoreV(std::vector<Vec3>& a, int i, const lanes::V3<T>& v) {
+  lanes::StoreAos3<kT>(a.data()->data(), i, v);
+}
+// Eigen keeps quaternion (and ws.qdot) coefficients as x, y, z, w.
+template <class T, bool kT>
+OPENKRASH_LANE_INLINE lanes::Q4<T> LoadXyzw(const double* a, int i) {
+  T c[4];
+  lanes::LoadAos4<T, kT>(a, i, c);
+  return {c[3], c[0], c[1], c[2]};
+}
+template <bool kT, class T>
+OPENKRASH_LANE_INLINE void StoreXyzw(double* a, int i, const lanes::Q4<T>& q) {
+  const T c[4] = {q.x, q.y, q.z, q.w};
+  lanes::StoreAos4<kT>(a, i, c);
+}
+template <class T, bool kT>
 OPENKRASH_LANE_INLINE lanes::Q4<T> LoadQ(const std::vector<Quat>& a, int i) {
-  const double* p[lanes::Width<T>::value];
-  for (int l = 0; l < lanes::Width<T>::value; ++l) p[l] = a[i + l].coeffs().data();
-  return LoadXyzw<T, kT>(p);
+  return LoadXyzw<T, kT>(a.data()->coeffs().data(), i);
 }
 template <bool kT, class T>
 OPENKRASH_LANE_INLINE void StoreQ(std::vector<Quat>& a, int i, const lanes::Q4<T>& q) {
-  StoreXyzw<kT>(a[i].coeffs().data(), q);
+  StoreXyzw<kT>(a.data()->coeffs().data(), i, q);
 }
 template <class T, bool kT>
 OPENKRASH_LANE_INLINE lanes::Q4<T> LoadQdot(const std::vector<Eigen::Vector4d>& a, int i) {
-  const double* p[lanes::Width<T>::value];
-  Elements(a, i, p);
-  return LoadXyzw<T, kT>(p);
+  return LoadXyzw<T, kT>(a.data()->data(), i);
 }
 template <bool kT, class T>
 OPENKRASH_LANE_INLINE void StoreQdot(std::vector<Eigen::Vector4d>& a, int i, const lanes::Q4<T>& q) {
-  StoreXyzw<kT>(a[i].data(), q);
+  StoreXyzw<kT>(a.data()->data(), i, q);
 }
 
 template <class T>

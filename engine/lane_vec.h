@@ -95,56 +95,129 @@ OPENKRASH_LANE_INLINE Q4<T> Normalized(const Q4<T>& q) {
   return {inv * q.w, inv * q.x, inv * q.y, inv * q.z};
 }
 
-// --- arrays of small vectors <-> lanes, by transposes ----------------------
-// Four consecutive 3-vectors (12 doubles at p: x y z x y z ...) as lanes,
-// and back, in three vector loads or stores and six two-register shuffles;
-// four consecutive 4-vectors by a 4x4 transpose. Pure data movement: the
-// values are those Gather and lane stores give. Worth it where a shuffle is
-// one instruction (AVX-512VL's vpermt2pd); with AVX2 alone it is not.
+// --- arrays over masses <-> lanes -------------------------------------------
+// Lanes [i, i + W) of per-mass arrays, for the passes that walk the masses
+// in order (W = 4 for D4, 1 for double).
+//   LoadSoa/StoreSoa    one double per mass (element arrays)
+//   LoadAos3/StoreAos3  N = 3 doubles per mass (Vec3 arrays), as x, y, z
+//   LoadAos4/StoreAos4  N = 4 doubles per mass (quaternion coefficients)
+// `a` is the array's first double. kT moves D4 lanes by transposes: three
+// or four vector loads or stores and two-register shuffles instead of one
+// scalar move per value. Worth it where a shuffle is one instruction
+// (AVX-512VL's vpermt2pd); with AVX2 alone it is not (callgrind: the
+// corrector 124 -> 131 instructions per mass), so AVX2 code passes false.
+// Either way the values are the same: this is data movement only.
+template <class T>
+OPENKRASH_LANE_INLINE T LoadSoa(const double* a, int i) {
+  if constexpr (Width<T>::value == 1) {
+    return a[i];
+  } else {
+    T v;
+    __builtin_memcpy(&v, a + i, sizeof v);
+    return v;
+  }
+}
+template <class T>
+OPENKRASH_LANE_INLINE void StoreSoa(double* a, int i, const T& v) {
+  if constexpr (Width<T>::value == 1) {
+    a[i] = v;
+  } else {
+    __builtin_memcpy(a + i, &v, sizeof v);
+  }
+}
+
+namespace internal {
 OPENKRASH_LANE_INLINE D4 Load4(const double* p) {
   D4 v;
   __builtin_memcpy(&v, p, sizeof v);
   return v;
 }
 OPENKRASH_LANE_INLINE void Store4(double* p, const D4& v) { __builtin_memcpy(p, &v, sizeof v); }
+// Element o of the W objects of N doubles from object i.
+template <class T, int N>
+OPENKRASH_LANE_INLINE T Strided(const double* a, int i, int o) {
+  if constexpr (Width<T>::value == 1) {
+    return a[N * i + o];
+  } else {
+    const double* p = a + N * i + o;
+    return T{p[0], p[N], p[2 * N], p[3 * N]};
+  }
+}
+template <int N, class T>
+OPENKRASH_LANE_INLINE void PutStrided(double* a, int i, int o, const T& v) {
+  for (int l = 0; l < Width<T>::value; ++l) a[N * (i + l) + o] = At(v, l);
+}
+}  // namespace internal
 
-OPENKRASH_LANE_INLINE V3<D4> LoadAos3(const double* p) {
-  const D4 a = Load4(p), b = Load4(p + 4), c = Load4(p + 8);
-  // a = x0 y0 z0 x1, b = y1 z1 x2 y2, c = z2 x3 y3 z3
-  const D4 tx = __builtin_shuffle(a, b, M4{0, 3, 6, 7});  // x0 x1 x2 .
-  const D4 ty = __builtin_shuffle(a, b, M4{1, 4, 7, 0});  // y0 y1 y2 .
-  const D4 tz = __builtin_shuffle(a, b, M4{2, 5, 0, 0});  // z0 z1 . .
-  return {__builtin_shuffle(tx, c, M4{0, 1, 2, 5}), __builtin_shuffle(ty, c, M4{0, 1, 2, 6}),
-          __builtin_shuffle(tz, c, M4{0, 1, 4, 7})};
+template <class T, bool kT>
+OPENKRASH_LANE_INLINE V3<T> LoadAos3(const double* a, int i) {
+  using internal::Load4;
+  if constexpr (kT && Width<T>::value > 1) {
+    const double* p = a + 3 * i;
+    const D4 r0 = Load4(p), r1 = Load4(p + 4), r2 = Load4(p + 8);
+    // r0 = x0 y0 z0 x1, r1 = y1 z1 x2 y2, r2 = z2 x3 y3 z3
+    const D4 tx = __builtin_shuffle(r0, r1, M4{0, 3, 6, 7});  // x0 x1 x2 .
+    const D4 ty = __builtin_shuffle(r0, r1, M4{1, 4, 7, 0});  // y0 y1 y2 .
+    const D4 tz = __builtin_shuffle(r0, r1, M4{2, 5, 0, 0});  // z0 z1 . .
+    return {__builtin_shuffle(tx, r2, M4{0, 1, 2, 5}), __builtin_shuffle(ty, r2, M4{0, 1, 2, 6}),
+            __builtin_shuffle(tz, r2, M4{0, 1, 4, 7})};
+  } else {
+    return {internal::Strided<T, 3>(a, i, 0), internal::Strided<T, 3>(a, i, 1),
+            internal::Strided<T, 3>(a, i, 2)};
+  }
 }
-OPENKRASH_LANE_INLINE void StoreAos3(double* p, const V3<D4>& v) {
-  const D4 xy01 = __builtin_shuffle(v.x, v.y, M4{0, 4, 1, 5});  // x0 y0 x1 y1
-  const D4 yz12 = __builtin_shuffle(v.y, v.z, M4{1, 5, 2, 6});  // y1 z1 y2 z2
-  const D4 xy33 = __builtin_shuffle(v.x, v.y, M4{3, 7, 3, 7});  // x3 y3 x3 y3
-  Store4(p, __builtin_shuffle(xy01, v.z, M4{0, 1, 4, 2}));      // x0 y0 z0 x1
-  Store4(p + 4, __builtin_shuffle(yz12, v.x, M4{0, 1, 6, 2}));  // y1 z1 x2 y2
-  Store4(p + 8, __builtin_shuffle(xy33, v.z, M4{6, 0, 1, 7}));  // z2 x3 y3 z3
+template <bool kT, class T>
+OPENKRASH_LANE_INLINE void StoreAos3(double* a, int i, const V3<T>& v) {
+  using internal::Store4;
+  if constexpr (kT && Width<T>::value > 1) {
+    double* p = a + 3 * i;
+    const D4 xy01 = __builtin_shuffle(v.x, v.y, M4{0, 4, 1, 5});  // x0 y0 x1 y1
+    const D4 yz12 = __builtin_shuffle(v.y, v.z, M4{1, 5, 2, 6});  // y1 z1 y2 z2
+    const D4 xy33 = __builtin_shuffle(v.x, v.y, M4{3, 7, 3, 7});  // x3 y3 x3 y3
+    Store4(p, __builtin_shuffle(xy01, v.z, M4{0, 1, 4, 2}));      // x0 y0 z0 x1
+    Store4(p + 4, __builtin_shuffle(yz12, v.x, M4{0, 1, 6, 2}));  // y1 z1 x2 y2
+    Store4(p + 8, __builtin_shuffle(xy33, v.z, M4{6, 0, 1, 7}));  // z2 x3 y3 z3
+  } else {
+    internal::PutStrided<3>(a, i, 0, v.x);
+    internal::PutStrided<3>(a, i, 1, v.y);
+    internal::PutStrided<3>(a, i, 2, v.z);
+  }
 }
-OPENKRASH_LANE_INLINE void LoadAos4(const double* p, D4 (&c)[4]) {
-  const D4 r0 = Load4(p), r1 = Load4(p + 4), r2 = Load4(p + 8), r3 = Load4(p + 12);
-  const D4 t0 = __builtin_shuffle(r0, r1, M4{0, 4, 2, 6});
-  const D4 t1 = __builtin_shuffle(r0, r1, M4{1, 5, 3, 7});
-  const D4 t2 = __builtin_shuffle(r2, r3, M4{0, 4, 2, 6});
-  const D4 t3 = __builtin_shuffle(r2, r3, M4{1, 5, 3, 7});
-  c[0] = __builtin_shuffle(t0, t2, M4{0, 1, 4, 5});
-  c[1] = __builtin_shuffle(t1, t3, M4{0, 1, 4, 5});
-  c[2] = __builtin_shuffle(t0, t2, M4{2, 3, 6, 7});
-  c[3] = __builtin_shuffle(t1, t3, M4{2, 3, 6, 7});
+// c[k] = coefficient k of the four-double objects (a 4x4 transpose).
+template <class T, bool kT>
+OPENKRASH_LANE_INLINE void LoadAos4(const double* a, int i, T (&c)[4]) {
+  using internal::Load4;
+  if constexpr (kT && Width<T>::value > 1) {
+    const double* p = a + 4 * i;
+    const D4 r0 = Load4(p), r1 = Load4(p + 4), r2 = Load4(p + 8), r3 = Load4(p + 12);
+    const D4 t0 = __builtin_shuffle(r0, r1, M4{0, 4, 2, 6});
+    const D4 t1 = __builtin_shuffle(r0, r1, M4{1, 5, 3, 7});
+    const D4 t2 = __builtin_shuffle(r2, r3, M4{0, 4, 2, 6});
+    const D4 t3 = __builtin_shuffle(r2, r3, M4{1, 5, 3, 7});
+    c[0] = __builtin_shuffle(t0, t2, M4{0, 1, 4, 5});
+    c[1] = __builtin_shuffle(t1, t3, M4{0, 1, 4, 5});
+    c[2] = __builtin_shuffle(t0, t2, M4{2, 3, 6, 7});
+    c[3] = __builtin_shuffle(t1, t3, M4{2, 3, 6, 7});
+  } else {
+    for (int k = 0; k < 4; ++k) c[k] = internal::Strided<T, 4>(a, i, k);
+  }
 }
-OPENKRASH_LANE_INLINE void StoreAos4(double* p, const D4 (&c)[4]) {
-  const D4 t0 = __builtin_shuffle(c[0], c[1], M4{0, 4, 2, 6});
-  const D4 t1 = __builtin_shuffle(c[0], c[1], M4{1, 5, 3, 7});
-  const D4 t2 = __builtin_shuffle(c[2], c[3], M4{0, 4, 2, 6});
-  const D4 t3 = __builtin_shuffle(c[2], c[3], M4{1, 5, 3, 7});
-  Store4(p, __builtin_shuffle(t0, t2, M4{0, 1, 4, 5}));
-  Store4(p + 4, __builtin_shuffle(t1, t3, M4{0, 1, 4, 5}));
-  Store4(p + 8, __builtin_shuffle(t0, t2, M4{2, 3, 6, 7}));
-  Store4(p + 12, __builtin_shuffle(t1, t3, M4{2, 3, 6, 7}));
+template <bool kT, class T>
+OPENKRASH_LANE_INLINE void StoreAos4(double* a, int i, const T (&c)[4]) {
+  using internal::Store4;
+  if constexpr (kT && Width<T>::value > 1) {
+    double* p = a + 4 * i;
+    const D4 t0 = __builtin_shuffle(c[0], c[1], M4{0, 4, 2, 6});
+    const D4 t1 = __builtin_shuffle(c[0], c[1], M4{1, 5, 3, 7});
+    const D4 t2 = __builtin_shuffle(c[2], c[3], M4{0, 4, 2, 6});
+    const D4 t3 = __builtin_shuffle(c[2], c[3], M4{1, 5, 3, 7});
+    Store4(p, __builtin_shuffle(t0, t2, M4{0, 1, 4, 5}));
+    Store4(p + 4, __builtin_shuffle(t1, t3, M4{0, 1, 4, 5}));
+    Store4(p + 8, __builtin_shuffle(t0, t2, M4{2, 3, 6, 7}));
+    Store4(p + 12, __builtin_shuffle(t1, t3, M4{2, 3, 6, 7}));
+  } else {
+    for (int k = 0; k < 4; ++k) internal::PutStrided<4>(a, i, k, c[k]);
+  }
 }
 
 }  // namespace openkrash::lanes

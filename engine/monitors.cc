@@ -72,42 +72,20 @@ Vec3 PointPosition(const State& s, const BodyPoint& p) {
 // way: lanes.h). Peaks rise rarely, so a rise is booked lane by lane.
 template <class T>
 OPENKRASH_LANE_INLINE T LoadAt(const std::vector<double>& a, int i) {
-  if constexpr (std::is_same_v<T, double>) {
-    return a[i];
-  } else {
-    T v;
-    __builtin_memcpy(&v, a.data() + i, sizeof v);
-    return v;
-  }
+  return lanes::LoadSoa<T>(a.data(), i);
 }
 template <class T>
 OPENKRASH_LANE_INLINE void StoreAt(std::vector<double>& a, int i, const T& v) {
-  if constexpr (std::is_same_v<T, double>) {
-    a[i] = v;
-  } else {
-    __builtin_memcpy(a.data() + i, &v, sizeof v);
-  }
+  lanes::StoreSoa(a.data(), i, v);
 }
 // kT: move D4 lanes by transposes (lane_vec.h), for the AVX-512VL clone.
 template <class T, bool kT>
 OPENKRASH_LANE_INLINE lanes::V3<T> GetV(const std::vector<Vec3>& a, int i) {
-  if constexpr (std::is_same_v<T, double>) {
-    return {a[i][0], a[i][1], a[i][2]};
-  } else if constexpr (kT) {
-    return lanes::LoadAos3(a[i].data());
-  } else {
-    auto e = [&](int o) { return T{a[i][o], a[i + 1][o], a[i + 2][o], a[i + 3][o]}; };
-    return {e(0), e(1), e(2)};
-  }
+  return lanes::LoadAos3<T, kT>(a.data()->data(), i);
 }
 template <bool kT, class T>
 OPENKRASH_LANE_INLINE void PutV(std::vector<Vec3>& a, int i, const lanes::V3<T>& v) {
-  if constexpr (kT && !std::is_same_v<T, double>) {
-    lanes::StoreAos3(a[i].data(), v);
-  } else {
-    for (int l = 0; l < lanes::Width<T>::value; ++l)
-      a[i + l] = Vec3(lanes::At(v.x, l), lanes::At(v.y, l), lanes::At(v.z, l));
-  }
+  lanes::StoreAos3<kT>(a.data()->data(), i, v);
 }
 template <class T>
 OPENKRASH_LANE_INLINE bool Any(const T& c) {
