@@ -20,11 +20,12 @@ using lanes::Bc;
 // Masses [i, i + W) as one lane each (W = 4 for D4, 1 for double), with the
 // same IEEE operations either way (lanes.h), so the tail and a CPU without
 // AVX2 give the numbers a batch would. Masses are kept as arrays of Eigen
-// objects (BodyStates), whose elements lanes read one by one; the per-mass
-// constants and the rotation matrices the second pass needs are also kept
-// as one array per element (Model::mass_I_soa, Workspace::R_WB), read four
-// masses at a time. This made the two passes 3x cheaper than Eigen's
-// one-mass-at-a-time code (a prototype: 21 ns -> 7.8 ns per mass).
+// objects (BodyStates), which lanes gather (or, in the AVX-512VL clones,
+// load and transpose); the per-mass constants and the rotation matrices
+// the second pass needs are kept as one array per element
+// (Model::mass_I_soa, Workspace::R_WB), read four masses at a time. In a
+// prototype this made the two passes 3x cheaper than Eigen's
+// one-mass-at-a-time code (21 ns -> 7.8 ns per mass).
 
 // kT: move D4 lanes by transposes (lane_vec.h), for the AVX-512VL clones.
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Quat) == 4 * sizeof(double),
