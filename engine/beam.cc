@@ -318,17 +318,6 @@ OPENKRASH_LANE_INLINE void LinearBlock(const Model& m, const Model::BeamBlock& b
   }
 }
 
-// Lane l of a block as one beam, compiled for the baseline CPU and never
-// inlined into the AVX2/AVX-512 passes: its numbers are then those of the
-// one-by-one pass (beam_batching_test). Inlined into the AVX-512 clone, the
-// scalar code gave different last bits for a beam.
-template <bool kCommit>
-__attribute__((noinline)) void LinearLane(const Model& m, const Model::BeamBlock& blk, int l,
-                                          const BodyStates& y, const std::vector<BeamState>& base,
-                                          double dt, std::vector<BeamState>& next, Workspace& ws) {
-  LinearBlock<double, kCommit>(m, blk, l, 1, y, base, dt, next, ws);
-}
-
 // One nonlinear beam (KR hysteresis, hinges, rupture): scalar.
 void NonlinearBeam(const Model& m, int b, const BodyStates& y, const Histories& base,
                    Histories& next, double dt, Workspace& ws) {
@@ -417,12 +406,6 @@ OPENKRASH_LANE_INLINE void BeamPassAs(const Model& m, const BodyStates& y,
   for (const Model::BeamBlock& blk : m.beam_blocks) {
     if constexpr (lanes::Width<T>::value == 1) {
       for (int l = 0; l < blk.n; ++l) LinearBlock<T, kCommit>(m, blk, l, 1, y, base, dt, next, ws);
-    } else if (blk.n == 1) {
-      // A last block of one beam runs it alone: a four-lane pass of one
-      // beam and three repeats costs about 1.1 scalar beams with AVX-512
-      // (perf of a 9-beam chain), and more with AVX2; two beams are
-      // cheaper as a pass.
-      LinearLane<kCommit>(m, blk, 0, y, base, dt, next, ws);
     } else {
       LinearBlock<T, kCommit>(m, blk, 0, blk.n, y, base, dt, next, ws);
     }

@@ -58,9 +58,12 @@ class Compiler {
     for (int k = 0; k < 9; ++k) {
       m_.mass_I_soa[k].resize(m_.nmass);
       m_.mass_Iinv_soa[k].resize(m_.nmass);
-      for (int i = 0; i < m_.nmass; ++i) {
+    }
+    for (int i = 0; i < m_.nmass; ++i) {
+      const Mat3 Iinv = m_.mass_I[i].inverse();
+      for (int k = 0; k < 9; ++k) {
         m_.mass_I_soa[k][i] = m_.mass_I[i](k / 3, k % 3);
-        m_.mass_Iinv_soa[k][i] = m_.mass_Iinv[i](k / 3, k % 3);
+        m_.mass_Iinv_soa[k][i] = Iinv(k / 3, k % 3);
       }
     }
     EstimateStableStep(m_);
@@ -138,7 +141,6 @@ class Compiler {
     m_.mass_id.resize(n);
     m_.mass_m.assign(n, 1.0);
     m_.mass_I.assign(n, Mat3::Identity());
-    m_.mass_Iinv.assign(n, Mat3::Identity());
     m_.mass_kind.assign(n, MassKind::kFree);
     m_.mass_role.assign(n, MassRole::kOther);
     m_.mass_lift_W.assign(n, Vec3::Zero());
@@ -197,7 +199,6 @@ class Compiler {
                                     Num(e[2]) + " violate the triangle inequality (mass \"" +
                                     ms.id + "\")");
           m_.mass_I[i] = T;
-          m_.mass_Iinv[i] = T.inverse();
         }
       }
 

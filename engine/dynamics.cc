@@ -3,6 +3,7 @@
 #include "engine/beam.h"
 #include "engine/ground.h"
 #include "engine/lane_vec.h"
+#include "engine/mass_lanes.h"
 #include "engine/lanes.h"
 
 #include <algorithm>
@@ -27,31 +28,17 @@ using lanes::Bc;
 // prototype this made the two passes 3x cheaper than Eigen's
 // one-mass-at-a-time code (21 ns -> 7.8 ns per mass).
 
-// kT: move D4 lanes by transposes (lane_vec.h), for the AVX-512VL clones.
-static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Quat) == 4 * sizeof(double),
-              "arrays of these are consecutive doubles");
-template <class T, bool kT>
-OPENKRASH_LANE_INLINE lanes::V3<T> LoadV3(const std::vector<Vec3>& a, int i) {
-  return lanes::LoadAos3<T, kT>(a.data()->data(), i);
-}
-template <bool kT, class T>
-OPENKRASH_LANE_INLINE void StoreV3(std::vector<Vec3>& a, int i, const lanes::V3<T>& v) {
-  lanes::StoreAos3<kT>(a.data()->data(), i, v);
-}
-template <class T>
-OPENKRASH_LANE_INLINE T Load(const std::vector<double>& a, int i) {
-  return lanes::LoadSoa<T>(a.data(), i);
-}
+using lanes::LoadS;
+using lanes::LoadV;
+using lanes::StoreV;
 
 // R_WB from q_WB (Eigen's toRotationMatrix, operation for operation, so the
 // matrices are those Eigen gives) and w_W = R_WB w_B.
 template <class T, bool kT>
 OPENKRASH_LANE_INLINE void Rotations(int i, const BodyStates& y, Workspace& ws) {
-  T c[4];  // x y z w
-  lanes::LoadAos4<T, kT>(y.q_WB.data()->coeffs().data(), i, c);
-  const lanes::M3<T> R = lanes::RotationMatrix(lanes::Q4<T>{c[3], c[0], c[1], c[2]});
+  const lanes::M3<T> R = lanes::RotationMatrix(lanes::LoadQ<T, kT>(y.q_WB, i));
   for (int k = 0; k < 9; ++k) lanes::StoreSoa(ws.R_WB[k].data(), i, R.m[k]);
-  StoreV3<kT>(ws.w_W, i, lanes::Mul(R, LoadV3<T, kT>(y.w_B, i)));
+  StoreV<kT>(ws.w_W, i, lanes::Mul(R, LoadV<T, kT>(y.w_B, i)));
 }
 
 // Newton (ground axes) and Euler (body axes, full inertia tensor), as if
@@ -59,22 +46,22 @@ OPENKRASH_LANE_INLINE void Rotations(int i, const BodyStates& y, Workspace& ws) 
 template <class T, bool kT>
 OPENKRASH_LANE_INLINE void NewtonEuler(int i, const Model& m, const BodyStates& y, BodyRates& f,
                                        const Workspace& ws) {
-  const T inv_m = Load<T>(m.mass_inv_m, i);
-  const lanes::V3<T> F = LoadV3<T, kT>(ws.force_W, i) + LoadV3<T, kT>(m.mass_lift_W, i);
+  const T inv_m = LoadS<T>(m.mass_inv_m, i);
+  const lanes::V3<T> F = LoadV<T, kT>(ws.force_W, i) + LoadV<T, kT>(m.mass_lift_W, i);
   // + g_W = (0, 0, g) on every axis, as Eigen's vector sum does (x + 0
   // turns a -0 into +0).
-  StoreV3<kT>(f.a_W, i,
+  StoreV<kT>(f.a_W, i,
           lanes::V3<T>{inv_m * F.x + Bc<T>(0.0), inv_m * F.y + Bc<T>(0.0),
                        inv_m * F.z + Bc<T>(m.gravity)});
   lanes::M3<T> R, I, Iinv;
   for (int k = 0; k < 9; ++k) {
-    R.m[k] = Load<T>(ws.R_WB[k], i);
-    I.m[k] = Load<T>(m.mass_I_soa[k], i);
-    Iinv.m[k] = Load<T>(m.mass_Iinv_soa[k], i);
+    R.m[k] = LoadS<T>(ws.R_WB[k], i);
+    I.m[k] = LoadS<T>(m.mass_I_soa[k], i);
+    Iinv.m[k] = LoadS<T>(m.mass_Iinv_soa[k], i);
   }
-  const lanes::V3<T> M_B = lanes::MulT(R, LoadV3<T, kT>(ws.torque_W, i));
-  const lanes::V3<T> w = LoadV3<T, kT>(y.w_B, i);
-  StoreV3<kT>(f.dw_B, i, lanes::Mul(Iinv, M_B - lanes::Cross(w, lanes::Mul(I, w))));
+  const lanes::V3<T> M_B = lanes::MulT(R, LoadV<T, kT>(ws.torque_W, i));
+  const lanes::V3<T> w = LoadV<T, kT>(y.w_B, i);
+  StoreV<kT>(f.dw_B, i, lanes::Mul(Iinv, M_B - lanes::Cross(w, lanes::Mul(I, w))));
 }
 
 template <class T, bool kT>

@@ -4,6 +4,7 @@
 
 #include "engine/dynamics.h"
 #include "engine/lane_vec.h"
+#include "engine/mass_lanes.h"
 #include "engine/lanes.h"
 
 // Lanes of D4 live only inside always_inline code (lanes.h).
@@ -28,47 +29,12 @@ using lanes::Bc;
 // per-mass arithmetic is the same either way (lanes.h), so the tail and a
 // CPU without AVX2 give the numbers a batch would.
 
-// Masses [i, i + W) of the state arrays as lanes (lane_vec.h LoadAos3 and
-// friends); kT: by transposes, for the AVX-512VL clone.
-static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Quat) == 4 * sizeof(double) &&
-                  sizeof(Eigen::Vector4d) == 4 * sizeof(double),
-              "arrays of these are consecutive doubles");
-template <class T, bool kT>
-OPENKRASH_LANE_INLINE lanes::V3<T> LoadV(const std::vector<Vec3>& a, int i) {
-  return lanes::LoadAos3<T, kT>(a.data()->data(), i);
-}
-template <bool kT, class T>
-OPENKRASH_LANE_INLINE void StoreV(std::vector<Vec3>& a, int i, const lanes::V3<T>& v) {
-  lanes::StoreAos3<kT>(a.data()->data(), i, v);
-}
-// Eigen keeps quaternion (and ws.qdot) coefficients as x, y, z, w.
-template <class T, bool kT>
-OPENKRASH_LANE_INLINE lanes::Q4<T> LoadXyzw(const double* a, int i) {
-  T c[4];
-  lanes::LoadAos4<T, kT>(a, i, c);
-  return {c[3], c[0], c[1], c[2]};
-}
-template <bool kT, class T>
-OPENKRASH_LANE_INLINE void StoreXyzw(double* a, int i, const lanes::Q4<T>& q) {
-  const T c[4] = {q.x, q.y, q.z, q.w};
-  lanes::StoreAos4<kT>(a, i, c);
-}
-template <class T, bool kT>
-OPENKRASH_LANE_INLINE lanes::Q4<T> LoadQ(const std::vector<Quat>& a, int i) {
-  return LoadXyzw<T, kT>(a.data()->coeffs().data(), i);
-}
-template <bool kT, class T>
-OPENKRASH_LANE_INLINE void StoreQ(std::vector<Quat>& a, int i, const lanes::Q4<T>& q) {
-  StoreXyzw<kT>(a.data()->coeffs().data(), i, q);
-}
-template <class T, bool kT>
-OPENKRASH_LANE_INLINE lanes::Q4<T> LoadQdot(const std::vector<Eigen::Vector4d>& a, int i) {
-  return LoadXyzw<T, kT>(a.data()->data(), i);
-}
-template <bool kT, class T>
-OPENKRASH_LANE_INLINE void StoreQdot(std::vector<Eigen::Vector4d>& a, int i, const lanes::Q4<T>& q) {
-  StoreXyzw<kT>(a.data()->data(), i, q);
-}
+using lanes::LoadQ;
+using lanes::LoadQdot;
+using lanes::LoadV;
+using lanes::StoreQ;
+using lanes::StoreQdot;
+using lanes::StoreV;
 
 template <class T>
 OPENKRASH_LANE_INLINE lanes::V3<T> Axpy(const lanes::V3<T>& y, const T& a, const lanes::V3<T>& x) {

@@ -65,10 +65,9 @@ struct Model {
   std::vector<double> mass_m;          // mass
   std::vector<double> mass_inv_m;      // 1 / mass (Newton multiplies: no division per step)
   std::vector<Mat3> mass_I;            // inertia tensor, body axes
-  std::vector<Mat3> mass_Iinv;
-  // The same two, element k = 3 row + column of every mass in turn: the
-  // Newton-Euler pass over lanes of four masses (dynamics.cc) reads each
-  // element of four masses with one vector load. Set by Compile().
+  // The tensor and its inverse, element k = 3 row + column of every mass
+  // in turn: the Newton-Euler pass over lanes of four masses (dynamics.cc)
+  // reads each element of four masses with one vector load. Set by Compile().
   std::array<std::vector<double>, 9> mass_I_soa, mass_Iinv_soa;
   std::vector<MassKind> mass_kind;
   // Masses that are not free (fixed, prescribed), and those that are not

@@ -29,7 +29,7 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "engine/lane_vec.h"
+#include "engine/mass_lanes.h"
 #include "engine/lanes.h"
 #include "engine/simulation.h"
 #include "engine/volume.h"
@@ -70,23 +70,11 @@ Vec3 PointPosition(const State& s, const BodyPoint& p) {
 // The accelerometer reading, its lag filter and both peaks, for masses
 // [i, i + W) (W = 4 for D4, 1 for double, the same IEEE operations either
 // way: lanes.h). Peaks rise rarely, so a rise is booked lane by lane.
-template <class T>
-OPENKRASH_LANE_INLINE T LoadAt(const std::vector<double>& a, int i) {
-  return lanes::LoadSoa<T>(a.data(), i);
-}
-template <class T>
-OPENKRASH_LANE_INLINE void StoreAt(std::vector<double>& a, int i, const T& v) {
-  lanes::StoreSoa(a.data(), i, v);
-}
-// kT: move D4 lanes by transposes (lane_vec.h), for the AVX-512VL clone.
-template <class T, bool kT>
-OPENKRASH_LANE_INLINE lanes::V3<T> GetV(const std::vector<Vec3>& a, int i) {
-  return lanes::LoadAos3<T, kT>(a.data()->data(), i);
-}
-template <bool kT, class T>
-OPENKRASH_LANE_INLINE void PutV(std::vector<Vec3>& a, int i, const lanes::V3<T>& v) {
-  lanes::StoreAos3<kT>(a.data()->data(), i, v);
-}
+using lanes::LoadS;
+using lanes::LoadV;
+using lanes::StoreS;
+using lanes::StoreV;
+
 template <class T>
 OPENKRASH_LANE_INLINE bool Any(const T& c) {
   if constexpr (std::is_same_v<T, bool>) {
@@ -96,52 +84,50 @@ OPENKRASH_LANE_INLINE bool Any(const T& c) {
   }
 }
 
+// A squared magnitude v2 against its running peak: lanes that rise book
+// the new peak, its magnitude in g and the time (rare, so lane by lane).
+template <class T>
+OPENKRASH_LANE_INLINE void BookPeak(const T& v2, int i, double g_unit, double t,
+                                    std::vector<double>& peak2, std::vector<double>& peak_g,
+                                    std::vector<double>& peak_t) {
+  if (!Any(v2 > LoadS<T>(peak2, i))) return;
+  for (int l = 0; l < lanes::Width<T>::value; ++l) {
+    const double v = lanes::At(v2, l);
+    if (v > peak2[i + l]) {
+      peak2[i + l] = v;
+      peak_g[i + l] = std::sqrt(v) / g_unit;
+      peak_t[i + l] = t;
+    }
+  }
+}
+
 template <class T, bool kT>
 OPENKRASH_LANE_INLINE void Readings(int i, const Model& m, const State& s, const Workspace& ws,
                                     double decay, double ramp, Monitors& mon) {
-  constexpr int W = lanes::Width<T>::value;
   // Accelerometer: specific force (kinematic minus gravity), body axes.
   lanes::M3<T> R;
-  for (int k = 0; k < 9; ++k) R.m[k] = LoadAt<T>(ws.R_WB[k], i);
-  const lanes::V3<T> aw = GetV<T, kT>(s.f.a_W, i);
+  for (int k = 0; k < 9; ++k) R.m[k] = LoadS<T>(ws.R_WB[k], i);
+  const lanes::V3<T> aw = LoadV<T, kT>(s.f.a_W, i);
   const lanes::V3<T> a{aw.x - 0.0, aw.y - 0.0, aw.z - m.gravity};
   const lanes::V3<T> ab = lanes::MulT(R, a);
-  PutV<kT>(mon.accel_B, i, ab);
+  StoreV<kT>(mon.accel_B, i, ab);
   // Peaks compared squared against the peak in the model's units; the
   // root and the conversion to g only when a peak rises.
-  const T a2 = lanes::Dot(ab, ab);
-  const auto rise = a2 > LoadAt<T>(mon.peak_accel2, i);
-  if (Any(rise))
-    for (int l = 0; l < W; ++l) {
-      const double v = lanes::At(a2, l);
-      if (v > mon.peak_accel2[i + l]) {
-        mon.peak_accel2[i + l] = v;
-        mon.peak_accel_g[i + l] = std::sqrt(v) / m.g_unit;
-        mon.peak_accel_t[i + l] = s.t;
-      }
-    }
+  BookPeak(lanes::Dot(ab, ab), i, m.g_unit, s.t, mon.peak_accel2, mon.peak_accel_g,
+           mon.peak_accel_t);
   // Lag filter (LagFilter::Step): y1 = x1 + (y0 - x0) E - (x1 - x0) ramp.
   const T* x[3] = {&ab.x, &ab.y, &ab.z};
   T y[3];
   for (int k = 0; k < 3; ++k) {
-    const T x0 = LoadAt<T>(mon.lag_x[k], i);
-    y[k] = *x[k] + (LoadAt<T>(mon.lag_y[k], i) - x0) * decay - (*x[k] - x0) * ramp;
-    StoreAt(mon.lag_y[k], i, y[k]);
-    StoreAt(mon.lag_x[k], i, *x[k]);
+    const T x0 = LoadS<T>(mon.lag_x[k], i);
+    y[k] = *x[k] + (LoadS<T>(mon.lag_y[k], i) - x0) * decay - (*x[k] - x0) * ramp;
+    StoreS(mon.lag_y[k], i, y[k]);
+    StoreS(mon.lag_x[k], i, *x[k]);
   }
   const lanes::V3<T> lagged{y[0], y[1], y[2]};
-  PutV<kT>(mon.accel_lag_B, i, lagged);
-  const T l2 = lanes::Dot(lagged, lagged);
-  const auto lrise = l2 > LoadAt<T>(mon.peak_lag2, i);
-  if (Any(lrise))
-    for (int l = 0; l < W; ++l) {
-      const double v = lanes::At(l2, l);
-      if (v > mon.peak_lag2[i + l]) {
-        mon.peak_lag2[i + l] = v;
-        mon.peak_lag_g[i + l] = std::sqrt(v) / m.g_unit;
-        mon.peak_lag_t[i + l] = s.t;
-      }
-    }
+  StoreV<kT>(mon.accel_lag_B, i, lagged);
+  BookPeak(lanes::Dot(lagged, lagged), i, m.g_unit, s.t, mon.peak_lag2, mon.peak_lag_g,
+           mon.peak_lag_t);
 }
 
 template <class T, bool kT>
