@@ -188,6 +188,9 @@ struct LaneIO<double> {
   OPENKRASH_LANE_INLINE double Gather(const double* const* p, int o) const {
     return lanes::Gather<double>(p, o);
   }
+  // Lane l of a four-lane history field (LinearBeamBlock).
+  OPENKRASH_LANE_INLINE double Load(const double (&a)[4]) const { return a[l]; }
+  OPENKRASH_LANE_INLINE void Store(double (&a)[4], double v) const { a[l] = v; }
 };
 template <>
 struct LaneIO<lanes::D4> {
@@ -198,6 +201,14 @@ struct LaneIO<lanes::D4> {
   }
   OPENKRASH_LANE_INLINE lanes::D4 Gather(const double* const* p, int o) const {
     return lanes::Gather<lanes::D4>(p, o);
+  }
+  OPENKRASH_LANE_INLINE lanes::D4 Load(const double (&a)[4]) const {
+    lanes::D4 v;
+    std::memcpy(&v, a, sizeof v);
+    return v;
+  }
+  OPENKRASH_LANE_INLINE void Store(double (&a)[4], const lanes::D4& v) const {
+    std::memcpy(a, &v, sizeof v);
   }
 };
 
@@ -268,52 +279,43 @@ inline void AddNodeLoads(const Model& m, int b, const Vec3& F_j, const Vec3& M_a
   ws.torque_W[ma] += M_a;
 }
 
-// The lanes [first, first + count) of a block of linear beams through the
+// The lanes [first, first + count) of block k of linear beams through the
 // kernel: all four at once as D4, or one (count = 1) as double.
 template <class T, bool kCommit>
-OPENKRASH_LANE_INLINE void LinearBlock(const Model& m, const Model::BeamBlock& blk, int first,
-                                       int count, const BodyStates& y,
-                                       const std::vector<BeamState>& base, double dt,
-                                       std::vector<BeamState>& next, Workspace& ws) {
+OPENKRASH_LANE_INLINE void LinearBlock(const Model& m, int k, int first, int count,
+                                       const BodyStates& y, const LinearBeamBlock& s0, double dt,
+                                       LinearBeamBlock& s1, Workspace& ws) {
   constexpr int W = lanes::Width<T>::value;
+  const Model::BeamBlock& blk = m.beam_blocks[k];
   LaneIO<T> io;
   if constexpr (W == 1) io.l = first;
   EndPointers<W> ends;
-  const double *q0[W], *g0[W];
-  for (int l = 0; l < W; ++l) {
-    const int b = blk.beam[first + l];
-    PointEnds(m, y, ws, l, b, ends);
-    q0[l] = base[b].q.data();
-    g0[l] = base[b].g.data();
-  }
+  for (int l = 0; l < W; ++l) PointEnds(m, y, ws, l, blk.beam[first + l], ends);
   bk::PoseInput<T> in;
   bk::LinearInput<T> li;
   GatherEnds(io, ends, in);
   BlockConstants(io, blk, in, li);
-  for (int k = 0; k < kBeamQ; ++k) li.q0[k] = io.Gather(q0, k), li.g0[k] = io.Gather(g0, k);
+  for (int c = 0; c < kBeamQ; ++c) li.q0[c] = io.Load(s0.q[c]), li.g0[c] = io.Load(s0.g[c]);
   bk::Pose<T> p;
   bk::BeamPoseT(in, p);
   bk::LinearLoads<T> out;
   bk::LinearLoadsT<T, kCommit>(p, li, out);
+  // A trial evaluation's histories are thrown away (the integrator
+  // evaluates again at the state it commits), so only a committing one
+  // books the state the next step starts from, energies and outputs.
+  if constexpr (kCommit) {
+    for (int c = 0; c < kBeamQ; ++c) io.Store(s1.q[c], p.q[c]), io.Store(s1.g[c], out.g[c]);
+    io.Store(s1.strain_work, io.Load(s0.strain_work) + out.dW);
+    io.Store(s1.damping_work,
+             io.Load(s0.damping_work) + 0.5 * (io.Load(s0.damping_power) + out.P) * dt);
+    io.Store(s1.damping_power, out.P);
+  }
   for (int l = 0; l < count; ++l) {
     const int b = blk.beam[first + l];
     AddNodeLoads(m, b, Get(out.F_j, l), Get(out.M_a, l), Get(out.M_b, l), ws);
-    // A trial evaluation's histories are thrown away (the integrator
-    // evaluates again at the state it commits), so only a committing one
-    // books the state the next step starts from, energies and outputs.
     if constexpr (!kCommit) continue;
-    const BeamState& s0 = base[b];
-    BeamState& s1 = next[b];
     BeamVec& gt = ws.beam_g_total[b];
-    for (int k = 0; k < kBeamQ; ++k) {
-      s1.q[k] = lanes::At(p.q[k], l);
-      s1.g[k] = lanes::At(out.g[k], l);
-      gt[k] = s1.g[k] + lanes::At(out.gd[k], l);
-    }
-    const double P = lanes::At(out.P, l);
-    s1.strain_work = s0.strain_work + lanes::At(out.dW, l);
-    s1.damping_work = s0.damping_work + 0.5 * (s0.damping_power + P) * dt;
-    s1.damping_power = P;
+    for (int c = 0; c < kBeamQ; ++c) gt[c] = lanes::At(out.g[c], l) + lanes::At(out.gd[c], l);
     ws.beam_length[b] = lanes::At(p.L, l);
   }
 }
@@ -321,9 +323,9 @@ OPENKRASH_LANE_INLINE void LinearBlock(const Model& m, const Model::BeamBlock& b
 // One nonlinear beam (KR hysteresis, hinges, rupture): scalar.
 void NonlinearBeam(const Model& m, int b, const BodyStates& y, const Histories& base,
                    Histories& next, double dt, Workspace& ws) {
-  const BeamState& s0 = base.beams[b];
-  BeamState& s1 = next.beams[b];
   const int slot = m.beam_nl_slot[b];
+  const BeamState& s0 = base.beams[slot];
+  BeamState& s1 = next.beams[slot];
   const BeamNonlinearState& n0 = base.beams_nl[slot];
   BeamNonlinearState& n1 = next.beams_nl[slot];
   s1 = s0;
@@ -401,13 +403,17 @@ void NonlinearBeam(const Model& m, int b, const BodyStates& y, const Histories& 
 template <class T, bool kCommit>
 OPENKRASH_LANE_INLINE void BeamPassAs(const Model& m, const BodyStates& y,
                                       const Histories& h0, double dt, Histories& h1, Workspace& ws) {
-  const std::vector<BeamState>& base = h0.beams;
-  std::vector<BeamState>& next = h1.beams;
-  for (const Model::BeamBlock& blk : m.beam_blocks) {
+  const int nblk = static_cast<int>(m.beam_blocks.size());
+  for (int k = 0; k < nblk; ++k) {
+    const LinearBeamBlock& s0 = h0.linear[k];
+    LinearBeamBlock& s1 = h1.linear[k];
     if constexpr (lanes::Width<T>::value == 1) {
-      for (int l = 0; l < blk.n; ++l) LinearBlock<T, kCommit>(m, blk, l, 1, y, base, dt, next, ws);
+      // One beam at a time, every lane (a part block's spare lanes too, so
+      // the histories match a batch's).
+      for (int l = 0; l < 4; ++l)
+        LinearBlock<T, kCommit>(m, k, l, l < m.beam_blocks[k].n ? 1 : 0, y, s0, dt, s1, ws);
     } else {
-      LinearBlock<T, kCommit>(m, blk, 0, blk.n, y, base, dt, next, ws);
+      LinearBlock<T, kCommit>(m, k, 0, m.beam_blocks[k].n, y, s0, dt, s1, ws);
     }
   }
   for (int b : m.beam_nonlinear_ids) NonlinearBeam(m, b, y, h0, h1, dt, ws);
@@ -505,10 +511,46 @@ void ComputeBeamForces(const Model& m, const BodyStates& y, const Histories& bas
   }
 }
 
+BeamState GetBeamHistory(const Model& m, const Histories& h, int b) {
+  if (m.beam_nl_slot[b] >= 0) return h.beams[m.beam_nl_slot[b]];
+  const int k = m.beam_lane[b] / 4, l = m.beam_lane[b] % 4;
+  const LinearBeamBlock& s = h.linear[k];
+  BeamState r;
+  for (int c = 0; c < kBeamQ; ++c) r.q[c] = s.q[c][l], r.g[c] = s.g[c][l];
+  r.strain_work = s.strain_work[l];
+  r.damping_work = s.damping_work[l];
+  r.damping_power = s.damping_power[l];
+  return r;
+}
+
+void SetBeamHistory(const Model& m, Histories& h, int b, const BeamState& v) {
+  if (m.beam_nl_slot[b] >= 0) {
+    h.beams[m.beam_nl_slot[b]] = v;
+    return;
+  }
+  const int k = m.beam_lane[b] / 4;
+  LinearBeamBlock& s = h.linear[k];
+  for (int l = 0; l < 4; ++l) {
+    if (m.beam_blocks[k].beam[l] != b) continue;
+    for (int c = 0; c < kBeamQ; ++c) s.q[c][l] = v.q[c], s.g[c][l] = v.g[c];
+    s.strain_work[l] = v.strain_work;
+    s.damping_work[l] = v.damping_work;
+    s.damping_power[l] = v.damping_power;
+  }
+}
+
+void ResetHistories(const Model& m, Histories& h) {
+  h.linear.assign(m.beam_blocks.size(), LinearBeamBlock{});
+  h.beams.assign(m.beam_nonlinear_ids.size(), BeamState{});
+  h.beams_nl.assign(m.beam_nonlinear_ids.size(), BeamNonlinearState{});
+  h.springs.assign(m.nspring, SpringState{});
+}
+
 void PackBeamBlocks(Model& m) {
   m.beam_blocks.clear();
   m.beam_nonlinear_ids.clear();
   m.beam_nl_slot.assign(m.nbeam, -1);
+  m.beam_lane.assign(m.nbeam, -1);
   std::vector<int> linear;
   for (int b = 0; b < m.nbeam; ++b) {
     if (!m.beam_nonlinear[b]) {
@@ -524,6 +566,7 @@ void PackBeamBlocks(Model& m) {
     for (int l = 0; l < 4; ++l) {
       const int b = linear[first + std::min(l, blk.n - 1)];
       blk.beam[l] = b;
+      if (l < blk.n) m.beam_lane[b] = static_cast<int>(4 * m.beam_blocks.size()) + l;
       auto& c = blk.c;
       for (int k = 0; k < 3; ++k) c[kBlockRi + k][l] = m.beam_r_i[b][k], c[kBlockRj + k][l] = m.beam_r_j[b][k];
       const Quat& qi = m.beam_q_iE0[b];

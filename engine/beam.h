@@ -59,7 +59,7 @@ enum RuptureCause : int {
 const char* DirectionName(int d);  // "x", "y", "z", "rx", "ry", "rz"
 
 // Beam loads for all beams at kinematics y. Reads the committed histories
-// `base` (beams, beams_nl), writes the advanced ones to `next` (same sizes), adds the
+// `base` (linear, beams, beams_nl), writes the advanced ones to `next` (same sizes), adds the
 // node loads to ws.force_W / ws.torque_W. ws.w_W must be set (the rotation
 // matrices come from y.q_WB).
 // A trial evaluation leaves linear beams' histories in `next`, their
@@ -75,6 +75,13 @@ void ComputeBeamForces(const Model& model, const BodyStates& y, const Histories&
                        double dt, Histories& next, Workspace& ws,
                        Evaluation eval = Evaluation::kCommit,
                        BeamBatching batching = BeamBatching::kAuto);
+
+// Beam b's history in h (linear beams live in h.linear, nonlinear ones in
+// h.beams, Histories). Set writes every lane that carries the beam.
+BeamState GetBeamHistory(const Model& model, const Histories& h, int b);
+void SetBeamHistory(const Model& model, Histories& h, int b, const BeamState& s);
+// Histories of the right sizes for the model, all zero.
+void ResetHistories(const Model& model, Histories& h);
 
 // Fills model.beam_blocks and beam_nonlinear_ids from the compiled beams.
 void PackBeamBlocks(Model& model);

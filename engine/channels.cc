@@ -150,19 +150,20 @@ void SampleChannels(const Model& m, const State& s, const Workspace& ws, const M
     put3(s.f.dw_B[i]);
   }
   for (int b = 0; b < m.nbeam; ++b) {
+    const BeamState h = GetBeamHistory(m, s.h, b);
     const BeamVec& g = ws.beam_g_total[b];
     const double L = ws.beam_length[b] > 0 ? ws.beam_length[b] : m.beam_L0[b];
     put3(Vec3(g[0], -(g[3] + g[6]) / L, (g[2] + g[5]) / L));
     put3(Vec3(g[4], g[5], g[6]));
-    const auto d = BeamDeflections(s.h.beams[b].q, L);
+    const auto d = BeamDeflections(h.q, L);
     for (int k = 0; k < 6; ++k) *r++ = d[k];
     for (int k = 0; k < 6; ++k) *r++ = ws.beam_kr[b][k];
     for (int k = 0; k < 6; ++k) *r++ = ws.beam_branch[b][k];
     for (int k = 0; k < 6; ++k) *r++ = ws.beam_perm_set[b][k];
-    const auto st = BeamStresses(m, b, s.h.beams[b].g);
+    const auto st = BeamStresses(m, b, h.g);
     for (int k = 0; k < 4; ++k) *r++ = st[k];
-    *r++ = s.h.beams[b].strain_work;
-    *r++ = s.h.beams[b].damping_work;
+    *r++ = h.strain_work;
+    *r++ = h.damping_work;
   }
   for (int k = 0; k < m.nspring; ++k) {
     const SpringState& sp = s.h.springs[k];
@@ -191,7 +192,10 @@ void SampleChannels(const Model& m, const State& s, const Workspace& ws, const M
       *r++ = MassKineticEnergy(m, s, i);
       *r++ = m.mass_kind[i] == MassKind::kFree ? -m.mass_m[i] * m.gravity * s.y.p_W[i].z() : 0.0;
     }
-    for (const BeamState& b : s.h.beams) *r++ = b.strain_work, *r++ = b.damping_work;
+    for (int b = 0; b < m.nbeam; ++b) {
+      const BeamState h = GetBeamHistory(m, s.h, b);
+      *r++ = h.strain_work, *r++ = h.damping_work;
+    }
     for (const SpringState& sp : s.h.springs) *r++ = sp.crush_work, *r++ = sp.friction_work;
   }
 }

@@ -1,5 +1,7 @@
 #include "engine/energy.h"
 
+#include "engine/beam.h"
+
 namespace openkrash {
 
 double MassKineticEnergy(const Model& m, const State& s, int i) {
@@ -15,9 +17,10 @@ EnergyTotals ComputeEnergy(const Model& m, const State& s) {
     e.KE += MassKineticEnergy(m, s, i);
     e.PE += -m.mass_m[i] * m.gravity * s.y.p_W[i].z();
   }
-  for (const BeamState& b : s.h.beams) {
-    e.SE += b.strain_work;
-    e.DE += b.damping_work;
+  for (int b = 0; b < m.nbeam; ++b) {
+    const BeamState h = GetBeamHistory(m, s.h, b);
+    e.SE += h.strain_work;
+    e.DE += h.damping_work;
   }
   for (const SpringState& sp : s.h.springs) {
     e.CE += sp.crush_work;

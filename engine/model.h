@@ -135,6 +135,7 @@ struct Model {
   std::vector<BeamBlock> beam_blocks;
   std::vector<int> beam_nonlinear_ids;  // in model order
   std::vector<int> beam_nl_slot;        // per beam: index in beam_nonlinear_ids, or -1
+  std::vector<int> beam_lane;           // per beam: 4 block + lane in beam_blocks, or -1
 
   // --- curves shared by beams and springs (curve.h) ---
   std::vector<std::string> curve_id;

@@ -47,9 +47,7 @@ State MakeInitialState(const Model& m) {
     s.y.w_B[i] = m.init_w_B[i];
   }
   s.y_prev = s.y;
-  s.h.beams.assign(m.nbeam, BeamState{});
-  s.h.beams_nl.assign(m.beam_nonlinear_ids.size(), BeamNonlinearState{});
-  s.h.springs.assign(m.nspring, SpringState{});
+  ResetHistories(m, s.h);
   return s;
 }
 
@@ -62,9 +60,7 @@ Workspace MakeWorkspace(const Model& m) {
   ws.w_W.assign(m.nmass, Vec3::Zero());
   ws.force_W.assign(m.nmass, Vec3::Zero());
   ws.torque_W.assign(m.nmass, Vec3::Zero());
-  ws.h_trial.beams.assign(m.nbeam, BeamState{});
-  ws.h_trial.beams_nl.assign(m.beam_nonlinear_ids.size(), BeamNonlinearState{});
-  ws.h_trial.springs.assign(m.nspring, SpringState{});
+  ResetHistories(m, ws.h_trial);
   ws.beam_g_total.assign(m.nbeam, BeamVec{});
   ws.beam_length.assign(m.nbeam, 0.0);
   ws.beam_kr.assign(m.nbeam, {1, 1, 1, 1, 1, 1});
@@ -166,7 +162,7 @@ void RecordRuptures(const Model& m, const State& st, RunSummary* out) {
   int n = 0;
   double first = std::numeric_limits<double>::quiet_NaN();
   for (int b = 0; b < m.nbeam; ++b) {
-    const BeamState& bs = st.h.beams[b];
+    const BeamState bs = GetBeamHistory(m, st.h, b);
     const std::string path = "/beams/" + PathName(m.beam_id[b]);
     std::string cause;
     if (bs.ruptured) {

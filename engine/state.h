@@ -38,7 +38,9 @@ struct BodyRates {
 };
 
 // One beam's history. g is the elastic generalised force committed at the
-// last step (incremental formulation: the next force is g + K·Δq).
+// last step (incremental formulation: the next force is g + K·Δq). Read
+// and written through GetBeamHistory / SetBeamHistory (beam.h), which know
+// where each beam's history lives (below).
 struct BeamState {
   BeamVec q{};        // generalised coordinates at the last commit
   BeamVec g{};        // elastic generalised forces at the last commit
@@ -50,8 +52,23 @@ struct BeamState {
   int rupture_cause = 0;      // RuptureCause (beam.h)
 };
 
+// The histories of the linear beams of one Model::BeamBlock, lane l for
+// beam blk.beam[l] (a part block's spare lanes repeat its last beam, the
+// same numbers): what BeamState holds, less the rupture fields a linear
+// beam never uses, one array per field over the four lanes. The batched
+// kernel loads and stores each field of four beams with one vector move
+// instead of four scalar ones, and a beam takes 136 bytes, not 160: on
+// large models the beam pass is bound by memory traffic.
+struct LinearBeamBlock {
+  double q[kBeamQ][4]{};
+  double g[kBeamQ][4]{};
+  double strain_work[4]{};
+  double damping_work[4]{};
+  double damping_power[4]{};
+};
+
 // The rest of a nonlinear beam's history (beam.h), kept apart so that the
-// per-step state of linear beams stays small (about 160 bytes instead of 800:
+// per-step state of linear beams stays small (136 bytes instead of 800:
 // large models then stay in cache). Figure-6 state per KRASH direction
 // x, y, z, θx, θy, θz; the governing direction of each coupled pair
 // (z, θy) and (y, θz), -1 until one goes nonlinear; plastic hinges
@@ -81,7 +98,8 @@ struct SpringState {
 
 // Everything that carries history from step to step, advanced together.
 struct Histories {
-  std::vector<BeamState> beams;
+  std::vector<LinearBeamBlock> linear;       // per Model::beam_blocks
+  std::vector<BeamState> beams;              // nonlinear beams, per Model::beam_nonlinear_ids
   std::vector<BeamNonlinearState> beams_nl;  // per Model::beam_nonlinear_ids
   std::vector<SpringState> springs;
 };

@@ -77,10 +77,12 @@ void RequireSame(const Model& m, const Eval& a, const Eval& b) {
   }
   for (int k = 0; k < m.nbeam; ++k) {
     INFO("beam " << k);
-    CHECK(Same(a.h.beams[k].q, b.h.beams[k].q));
-    CHECK(Same(a.h.beams[k].g, b.h.beams[k].g));
-    CHECK(a.h.beams[k].strain_work == b.h.beams[k].strain_work);
-    CHECK(a.h.beams[k].damping_work == b.h.beams[k].damping_work);
+    const BeamState ha = GetBeamHistory(m, a.h, k), hb = GetBeamHistory(m, b.h, k);
+    CHECK(Same(ha.q, hb.q));
+    CHECK(Same(ha.g, hb.g));
+    CHECK(ha.strain_work == hb.strain_work);
+    CHECK(ha.damping_work == hb.damping_work);
+    CHECK(ha.damping_power == hb.damping_power);
     CHECK(Same(a.ws.beam_g_total[k], b.ws.beam_g_total[k]));
     CHECK(a.ws.beam_length[k] == b.ws.beam_length[k]);
   }
@@ -108,10 +110,13 @@ TEST_CASE("batched linear beams give the same numbers as one beam at a time", "[
   const Vec3 chord = (st.y.p_W[10] - st.y.p_W[9]).normalized();
   const Vec3 across = chord.cross(Vec3::UnitZ()).normalized();
   st.y.q_WB[9] = st.y.q_WB[10] = Quat(Eigen::AngleAxisd(kPi, across));
-  for (auto& b : st.h.beams) {
+  for (int j = 0; j < m.nbeam; ++j) {
+    BeamState b;
     for (int k = 0; k < kBeamQ; ++k) b.q[k] = 1e-3 * u(rng), b.g[k] = 10 * u(rng);
     b.strain_work = 1 + u(rng);
+    b.damping_work = u(rng);
     b.damping_power = u(rng);
+    SetBeamHistory(m, st.h, j, b);
   }
 
   for (Evaluation ev : {Evaluation::kCommit, Evaluation::kTrial}) {

@@ -124,7 +124,7 @@ TEST_CASE("a cantilever deflects P L^3 / 3EI + P L / (G As) under a tip load and
     Model m;
     std::unique_ptr<Simulation> sim(SettleCantilever("fixed-fixed", dt, &m, As));
     const double w = sim->state().y.p_W[1].z();
-    const auto d = BeamDeflections(sim->state().h.beams[0].q, L);
+    const auto d = BeamDeflections(GetBeamHistory(m, sim->state().h, 0).q, L);
     INFO("tip " << w << " expected " << bending + shear);
     // Static: geometric nonlinearity (w/L ~ 5e-3) and residual motion
     // after 3 s at ζ = 0.5 are below 0.2 %.

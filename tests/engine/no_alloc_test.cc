@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "engine/beam.h"
 #include "engine/compile.h"
 #include "engine/simulation.h"
 #include "engine/spec.h"
@@ -242,7 +243,7 @@ TEST_CASE("Simulation::Step() never allocates, with either integrator", "[alloc]
       CHECK(sp.crush_work > 0);
       CHECK(sp.friction_work > 0);
     }
-    CHECK(sim.state().h.beams[0].strain_work != 0);
+    CHECK(GetBeamHistory(model, sim.state().h, 0).strain_work != 0);
   }
 }
 

@@ -37,7 +37,7 @@ struct Rig {
     ComputeBeamForces(m, st.y, st.h, 1e-4, ws.h_trial, ws);
     std::swap(st.h, ws.h_trial);
   }
-  const BeamState& beam(int b = 0) const { return st.h.beams[b]; }
+  BeamState beam(int b = 0) const { return GetBeamHistory(m, st.h, b); }
   const BeamNonlinearState& nl(int b = 0) const { return st.h.beams_nl[m.beam_nl_slot[b]]; }
 };
 
@@ -241,14 +241,14 @@ TEST_CASE("a two-path structure sheds load onto the surviving path when one rupt
   const Model m = Compile(s);
   Simulation sim(m);
   RunSteps(sim, [](Simulation&) {});
-  const BeamState& p1 = sim.state().h.beams[0];
+  const BeamState p1 = GetBeamHistory(m, sim.state().h, 0);
   CHECK(p1.ruptured);
   CHECK(p1.rupture_cause == kRuptureDeflection + 0);
   CHECK(p1.ruptured_at > 0);
   CHECK(p1.ruptured_at < 0.05);
   const double stretch = sim.state().y.p_W[1].x() - 1.0;
   CHECK(stretch == Approx(2e3 / k2).epsilon(2e-2));
-  CHECK(sim.state().h.beams[1].g[0] == Approx(2e3).epsilon(2e-2));
+  CHECK(GetBeamHistory(m, sim.state().h, 1).g[0] == Approx(2e3).epsilon(2e-2));
   // The summary records it: count, time and cause per beam.
   const RunSummary r = RunSimulation(m, nullptr);
   CHECK(r.Metric("ruptures") == 1);
