@@ -111,8 +111,10 @@ void BM_Step(benchmark::State& state, bool grid, const std::string& integrator) 
   const int size = static_cast<int>(state.range(0));
   const Model& model = GetModel(grid, size, integrator);
   Simulation sim(model);
+  int64_t k = 0;
   for (auto _ : state) {
-    if (!sim.Step()) {
+    // As RunSimulation steps: per-beam outputs only on output steps.
+    if (!sim.Step(++k % model.output_every == 0)) {
       state.SkipWithError(sim.failure().c_str());
       break;
     }

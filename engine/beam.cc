@@ -309,15 +309,22 @@ OPENKRASH_LANE_INLINE void LinearBlock(const Model& m, int k, int first, int cou
     io.Store(s1.damping_work,
              io.Load(s0.damping_work) + 0.5 * (io.Load(s0.damping_power) + out.P) * dt);
     io.Store(s1.damping_power, out.P);
+    // Peaks of the total loads, as NonlinearBeam books them.
+    T gt[kBeamQ];
+    for (int c = 0; c < kBeamQ; ++c) gt[c] = out.g[c] + out.gd[c];
+    io.Store(s1.peak_axial, lanes::Max(io.Load(s0.peak_axial), lanes::Abs(gt[0])));
+    const T mi2 = gt[2] * gt[2] + gt[3] * gt[3], mj2 = gt[5] * gt[5] + gt[6] * gt[6];
+    io.Store(s1.peak_moment2, lanes::Max(io.Load(s0.peak_moment2), lanes::Max(mi2, mj2)));
+    if (ws.record_beam_outputs) {
+      for (int l = 0; l < count; ++l) {
+        const int b = blk.beam[first + l];
+        for (int c = 0; c < kBeamQ; ++c) ws.beam_g_total[b][c] = lanes::At(gt[c], l);
+        ws.beam_length[b] = lanes::At(p.L, l);
+      }
+    }
   }
-  for (int l = 0; l < count; ++l) {
-    const int b = blk.beam[first + l];
-    AddNodeLoads(m, b, Get(out.F_j, l), Get(out.M_a, l), Get(out.M_b, l), ws);
-    if constexpr (!kCommit) continue;
-    BeamVec& gt = ws.beam_g_total[b];
-    for (int c = 0; c < kBeamQ; ++c) gt[c] = lanes::At(out.g[c], l) + lanes::At(out.gd[c], l);
-    ws.beam_length[b] = lanes::At(p.L, l);
-  }
+  for (int l = 0; l < count; ++l)
+    AddNodeLoads(m, blk.beam[first + l], Get(out.F_j, l), Get(out.M_a, l), Get(out.M_b, l), ws);
 }
 
 // One nonlinear beam (KR hysteresis, hinges, rupture): scalar.
@@ -331,7 +338,7 @@ void NonlinearBeam(const Model& m, int b, const BodyStates& y, const Histories& 
   s1 = s0;
   n1 = n0;
   if (s0.ruptured) {
-    ws.beam_g_total[b] = BeamVec{};
+    ws.beam_g_total[b] = BeamVec{};  // carries nothing; peaks stay
     return;
   }
   bk::PoseInput<double> in;
@@ -394,6 +401,9 @@ void NonlinearBeam(const Model& m, int b, const BodyStates& y, const Histories& 
   BeamVec& gt = ws.beam_g_total[b];
   for (int k = 0; k < kBeamQ; ++k) gt[k] = g[k] + out.gd[k];
   ws.beam_length[b] = L;
+  s1.peak_axial = lanes::Max(s0.peak_axial, lanes::Abs(gt[0]));
+  s1.peak_moment2 = lanes::Max(s0.peak_moment2, lanes::Max(gt[2] * gt[2] + gt[3] * gt[3],
+                                                           gt[5] * gt[5] + gt[6] * gt[6]));
   AddNodeLoads(m, b, Get(out.F_j, 0), Get(out.M_a, 0), Get(out.M_b, 0), ws);
 }
 
@@ -520,6 +530,8 @@ BeamState GetBeamHistory(const Model& m, const Histories& h, int b) {
   r.strain_work = s.strain_work[l];
   r.damping_work = s.damping_work[l];
   r.damping_power = s.damping_power[l];
+  r.peak_axial = s.peak_axial[l];
+  r.peak_moment2 = s.peak_moment2[l];
   return r;
 }
 
@@ -536,6 +548,8 @@ void SetBeamHistory(const Model& m, Histories& h, int b, const BeamState& v) {
     s.strain_work[l] = v.strain_work;
     s.damping_work[l] = v.damping_work;
     s.damping_power[l] = v.damping_power;
+    s.peak_axial[l] = v.peak_axial;
+    s.peak_moment2[l] = v.peak_moment2;
   }
 }
 

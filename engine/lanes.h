@@ -42,6 +42,16 @@ OPENKRASH_LANE_INLINE D4 Sqrt(D4 x) {
 OPENKRASH_LANE_INLINE double Where(bool c, double a, double b) { return c ? a : b; }
 OPENKRASH_LANE_INLINE D4 Where(M4 c, D4 a, D4 b) { return c ? a : b; }
 
+// std::max and std::abs, per lane: Max(a, b) = a < b ? b : a.
+OPENKRASH_LANE_INLINE double Max(double a, double b) { return a < b ? b : a; }
+OPENKRASH_LANE_INLINE D4 Max(D4 a, D4 b) { return a < b ? b : a; }
+OPENKRASH_LANE_INLINE double Abs(double x) { return __builtin_fabs(x); }
+OPENKRASH_LANE_INLINE D4 Abs(D4 x) {
+  D4 r;
+  for (int l = 0; l < kWidth; ++l) r[l] = __builtin_fabs(x[l]);
+  return r;
+}
+
 OPENKRASH_LANE_INLINE bool All(bool c) { return c; }
 OPENKRASH_LANE_INLINE bool All(M4 c) { return (c[0] & c[1] & c[2] & c[3]) != 0; }
 

@@ -29,6 +29,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "engine/beam.h"
 #include "engine/mass_lanes.h"
 #include "engine/lanes.h"
 #include "engine/simulation.h"
@@ -264,8 +265,6 @@ void Monitors::Init(const Model& m, const State& s) {
   cg_peak_g = 0;
   cg_peak_t = 0;
 
-  peak_beam_force.assign(m.nbeam, 0.0);
-  peak_beam_moment2.assign(m.nbeam, 0.0);
   peak_spring_force.assign(m.nspring, 0.0);
   energy0 = ComputeEnergy(m, s);
   energy_last = energy0;
@@ -326,14 +325,7 @@ void Monitors::Update(const Model& m, const State& s, const Workspace& ws) {
     if (cg_g > cg_peak_g) cg_peak_g = cg_g, cg_peak_t = s.t;
   }
 
-  for (int b = 0; b < m.nbeam; ++b) {
-    const BeamVec& g = ws.beam_g_total[b];
-    peak_beam_force[b] = std::max(peak_beam_force[b], std::abs(g[0]));
-    // Squared here, rooted in the summary: one sqrt per beam per run.
-    const double mj2 = g[5] * g[5] + g[6] * g[6];
-    const double mi2 = g[2] * g[2] + g[3] * g[3];
-    peak_beam_moment2[b] = std::max(peak_beam_moment2[b], std::max(mi2, mj2));
-  }
+  // Beam peaks are booked by the beam pass itself (BeamState::peak_axial).
   for (int k = 0; k < m.nspring; ++k)
     peak_spring_force[k] = std::max(peak_spring_force[k], std::abs(s.h.springs[k].force));
 }
@@ -544,8 +536,10 @@ void Monitors::Finish(const Model& m, const State& s, RunSummary* out) {
   add("cg/speed_final", cg_v.norm(), u.length + "/s");
 
   for (int b = 0; b < m.nbeam; ++b) {
-    add("beams/" + PathName(m.beam_id[b]) + "/peak_axial", peak_beam_force[b], u.force);
-    add("beams/" + PathName(m.beam_id[b]) + "/peak_moment", std::sqrt(peak_beam_moment2[b]), u.moment);
+    // Squared while running, rooted here: one sqrt per beam per run.
+    const BeamState h = GetBeamHistory(m, s.h, b);
+    add("beams/" + PathName(m.beam_id[b]) + "/peak_axial", h.peak_axial, u.force);
+    add("beams/" + PathName(m.beam_id[b]) + "/peak_moment", std::sqrt(h.peak_moment2), u.moment);
   }
   for (int k = 0; k < m.nspring; ++k) {
     const SpringState& sp = s.h.springs[k];

@@ -72,6 +72,10 @@ Workspace MakeWorkspace(const Model& m) {
 Simulation::Simulation(const Model& model)
     : model_(model), state_(MakeInitialState(model)), ws_(MakeWorkspace(model)) {
   InitializeRates(model_, state_, ws_);
+  // Peak beam loads count from the first step, as the monitors' peaks do.
+  for (LinearBeamBlock& blk : state_.h.linear)
+    for (int l = 0; l < 4; ++l) blk.peak_axial[l] = blk.peak_moment2[l] = 0;
+  for (BeamState& b : state_.h.beams) b.peak_axial = b.peak_moment2 = 0;
   // The first committed evaluation may carry tiny round-off strain energy;
   // E_TOT(0) includes it, so the balance is measured from here.
   mon_.Init(model_, state_);
@@ -91,7 +95,8 @@ void Simulation::Fail(const std::string& what) {
   failure_ = o.str();
 }
 
-bool Simulation::Step() {
+bool Simulation::Step(bool output) {
+  ws_.record_beam_outputs = output;
   if (model_.integrator == Integrator::kKrash) StepKrash(model_, state_, ws_);
   else StepVerlet(model_, state_, ws_);
 
@@ -208,8 +213,8 @@ RunSummary RunSimulation(const Model& model, OutputSink* sink, const std::atomic
       summary.message = "interrupted at t = " + Num(sim.state().t) + " s";
       break;
     }
-    ok = sim.Step();
     const bool out_step = (k % model.output_every) == 0 || k == nsteps;
+    ok = sim.Step(out_step);
     if (ok && out_step) ok = sim.CheckEnergy();
     if (!ok) break;
     if (out_step) sim.SampleOutput();

@@ -125,8 +125,6 @@ class Monitors {
   double cg_peak_g = 0, cg_peak_t = 0;  // |cg_force| / (M g)
 
   // --- peaks of beams and springs ---
-  std::vector<double> peak_beam_force;
-  std::vector<double> peak_beam_moment2;  // largest squared end bending moment
   std::vector<double> peak_spring_force;
 
   double energy_initial_ke = 0;
@@ -159,7 +157,10 @@ class Simulation {
  public:
   explicit Simulation(const Model& model);
   // One integration step. Returns false (and sets status) on divergence.
-  bool Step();
+  // `output`: the step's per-beam outputs (Workspace::beam_g_total,
+  // beam_length) will be read; RunSimulation passes false between output
+  // steps, which saves writing them.
+  bool Step(bool output = true);
   // Energy-balance check (call at output steps).
   bool CheckEnergy();
   // Output-step monitors (volumes, penetrations); call at output steps.

@@ -50,6 +50,11 @@ struct BeamState {
   bool ruptured = false;
   double ruptured_at = -1;
   int rupture_cause = 0;      // RuptureCause (beam.h)
+  // Largest |axial load| and squared end bending moment (elastic plus
+  // damping) over the committed evaluations since the start: the summary's
+  // peak_axial and peak_moment.
+  double peak_axial = 0;
+  double peak_moment2 = 0;
 };
 
 // The histories of the linear beams of one Model::BeamBlock, lane l for
@@ -57,7 +62,7 @@ struct BeamState {
 // same numbers): what BeamState holds, less the rupture fields a linear
 // beam never uses, one array per field over the four lanes. The batched
 // kernel loads and stores each field of four beams with one vector move
-// instead of four scalar ones, and a beam takes 136 bytes, not 160: on
+// instead of four scalar ones, and a beam takes 152 bytes, not 176: on
 // large models the beam pass is bound by memory traffic.
 struct LinearBeamBlock {
   double q[kBeamQ][4]{};
@@ -65,10 +70,12 @@ struct LinearBeamBlock {
   double strain_work[4]{};
   double damping_work[4]{};
   double damping_power[4]{};
+  double peak_axial[4]{};
+  double peak_moment2[4]{};
 };
 
 // The rest of a nonlinear beam's history (beam.h), kept apart so that the
-// per-step state of linear beams stays small (136 bytes instead of 800:
+// per-step state of linear beams stays small (152 bytes instead of 800:
 // large models then stay in cache). Figure-6 state per KRASH direction
 // x, y, z, θx, θy, θz; the governing direction of each coupled pair
 // (z, θy) and (y, θz), -1 until one goes nonlinear; plastic hinges
@@ -150,7 +157,12 @@ struct Workspace {
   std::vector<Vec3> force_W;  // total applied force per mass
   std::vector<Vec3> torque_W; // total applied moment per mass, ground axes
   Histories h_trial;
-  // Per-beam results of the last evaluation, for output.
+  // Per-beam results of the last committed evaluation, for output: total
+  // generalised force (elastic + damping) and length. Linear beams write
+  // them only while record_beam_outputs is set (Simulation::Step sets it
+  // for output steps): they are 64 bytes a beam per step that only an
+  // output row reads.
+  bool record_beam_outputs = true;
   std::vector<BeamVec> beam_g_total;
   std::vector<double> beam_length;
   // Nonlinear-beam results of the last evaluation (beam.cc), per beam:

@@ -271,3 +271,74 @@ TEST_CASE("the auxiliary monitors cost a small share of a 100-mass run", "[.spee
               static_cast<long long>(r.steps), total, update, 100 * update / total, output, finish,
               100 * finish / total);
 }
+
+namespace {
+
+// A fixed top mass and two free masses on two linear beams (one part
+// block) and one nonlinear beam (a rupture rule it never meets), damped,
+// swinging sideways under gravity.
+ModelSpec Swing(double output_every) {
+  const double dt = 2e-5;
+  ModelSpec s = Spec(0.02, dt, "krash", kG);
+  s.run.output_dt = output_every * dt;
+  s.initial.velocity = {0.0, 2.0, 0.0};
+  s.masses.push_back(Mass("top", 20, {0, 0, 0}));
+  s.masses.back().fixed = true;
+  s.masses.push_back(Mass("bob", 10, {0, 0, 1}, {0.1, 0.1, 0.1}));
+  s.masses.push_back(Mass("side", 5, {0.7, 0, 1.2}, {0.05, 0.05, 0.05}));
+  s.beams.push_back(Beam("a", "top", "bob", {}, "fixed-fixed", 0.05));
+  s.beams.push_back(Beam("b", "bob", "side", {}, "fixed-pinned", 0.05));
+  s.beams.push_back(Beam("c", "top", "side", {}, "fixed-fixed", 0.05));
+  RuptureSpec rs;
+  rs.limits["x"] = 1.0;  // never reached: makes "c" take the nonlinear path
+  rs.path = "/beams/c/rupture";
+  s.beams.back().rupture = rs;
+  return s;
+}
+
+}  // namespace
+
+// The beam pass books the peak loads of every committed step itself, and
+// writes the per-beam force channels only on output steps: the peaks must
+// be the largest loads of all steps whatever the output step, and the
+// sampled channels the same numbers either way.
+TEST_CASE("beam peak loads cover every step and do not depend on the output step",
+          "[summary][beam]") {
+  const Model fine = Compile(Swing(1)), coarse = Compile(Swing(10));
+  REQUIRE(fine.beam_nonlinear_ids.size() == 1);
+  REQUIRE(fine.beam_blocks.size() == 1);
+  CaptureSink fs, cs;
+  const RunSummary rf = RunSimulation(fine, &fs), rc = RunSimulation(coarse, &cs);
+  REQUIRE(rf.status == RunStatus::kFinished);
+  REQUIRE(rc.status == RunStatus::kFinished);
+  REQUIRE(fs.rows.size() == 1001);
+  REQUIRE(cs.rows.size() == 101);
+  for (const char* id : {"a", "b", "c"}) {
+    INFO("beam " << id);
+    const std::string base = std::string("beams/") + id;
+    // Every step is a row of the fine run: its peak axial load is the
+    // largest |N| of the rows after t = 0 (peaks count from the first step).
+    double n_max = 0, mj_max = 0;
+    for (size_t k = 1; k < fs.rows.size(); ++k) {
+      n_max = std::max(n_max, std::abs(fs.At(k, base + "/force", 0)));
+      mj_max = std::max(mj_max, std::hypot(fs.At(k, base + "/moment", 1), fs.At(k, base + "/moment", 2)));
+    }
+    CHECK(n_max > 1.0);
+    CHECK(rf.Metric(base + "/peak_axial") == n_max);
+    // The moment peak also covers end i, which has no channel.
+    CHECK(rf.Metric(base + "/peak_moment") >= mj_max * (1 - 1e-15));
+    // "b" is pinned at end j: no moment there, all of its peak is end i's.
+    if (std::string(id) == "b") CHECK(mj_max == 0);
+    else CHECK(mj_max > 0.1);
+    CHECK(rf.Metric(base + "/peak_moment") > 0.1);
+    // The coarse run steps the same; only its rows are fewer.
+    CHECK(rc.Metric(base + "/peak_axial") == rf.Metric(base + "/peak_axial"));
+    CHECK(rc.Metric(base + "/peak_moment") == rf.Metric(base + "/peak_moment"));
+    for (size_t k = 0; k < cs.rows.size(); ++k)
+      for (const char* ch : {"/force", "/moment", "/deflection"})
+        for (int c = 0; c < 3; ++c) {
+          INFO(ch << " row " << k);
+          REQUIRE(cs.At(k, base + ch, c) == fs.At(10 * k, base + ch, c));
+        }
+  }
+}
