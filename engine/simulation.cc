@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "engine/beam.h"
+#include "engine/fp_env.h"
 #include "engine/integrator.h"
 
 namespace openkrash {
@@ -71,6 +72,7 @@ Workspace MakeWorkspace(const Model& m) {
 
 Simulation::Simulation(const Model& model)
     : model_(model), state_(MakeInitialState(model)), ws_(MakeWorkspace(model)) {
+  const FlushDenormals ftz;  // as every step (fp_env.h)
   InitializeRates(model_, state_, ws_);
   // Peak beam loads count from the first step, as the monitors' peaks do.
   for (LinearBeamBlock& blk : state_.h.linear)
@@ -96,6 +98,7 @@ void Simulation::Fail(const std::string& what) {
 }
 
 bool Simulation::Step(bool output) {
+  const FlushDenormals ftz;  // subnormal values are zero (fp_env.h)
   ws_.record_beam_outputs = output;
   if (model_.integrator == Integrator::kKrash) StepKrash(model_, state_, ws_);
   else StepVerlet(model_, state_, ws_);
