@@ -281,10 +281,10 @@ inline void AddNodeLoads(const Model& m, int b, const Vec3& F_j, const Vec3& M_a
 
 // The lanes [first, first + count) of block k of linear beams through the
 // kernel: all four at once as D4, or one (count = 1) as double.
-template <class T, bool kCommit>
+template <class T>
 OPENKRASH_LANE_INLINE void LinearBlock(const Model& m, int k, int first, int count,
                                        const BodyStates& y, const LinearBeamBlock& s0, double dt,
-                                       LinearBeamBlock& s1, Workspace& ws) {
+                                       LinearBeamBlock& s1, Workspace& ws, bool commit) {
   constexpr int W = lanes::Width<T>::value;
   const Model::BeamBlock& blk = m.beam_blocks[k];
   LaneIO<T> io;
@@ -299,11 +299,12 @@ OPENKRASH_LANE_INLINE void LinearBlock(const Model& m, int k, int first, int cou
   bk::Pose<T> p;
   bk::BeamPoseT(in, p);
   bk::LinearLoads<T> out;
-  bk::LinearLoadsT<T, kCommit>(p, li, out);
+  bk::LinearLoadsT<T>(p, li, out);
   // A trial evaluation's histories are thrown away (the integrator
   // evaluates again at the state it commits), so only a committing one
-  // books the state the next step starts from, energies and outputs.
-  if constexpr (kCommit) {
+  // books the state the next step starts from, energies and outputs. One
+  // copy of this code serves both (a runtime flag, not a template).
+  if (commit) {
     for (int c = 0; c < kBeamQ; ++c) io.Store(s1.q[c], p.q[c]), io.Store(s1.g[c], out.g[c]);
     io.Store(s1.strain_work, io.Load(s0.strain_work) + out.dW);
     io.Store(s1.damping_work,
@@ -410,9 +411,9 @@ void NonlinearBeam(const Model& m, int b, const BodyStates& y, const Histories& 
 // All beams: the linear ones block by block, then the nonlinear ones, each
 // in model order. The order of the load sums is fixed by the model, so
 // results do not depend on the CPU or on how the blocks are run.
-template <class T, bool kCommit>
-OPENKRASH_LANE_INLINE void BeamPassAs(const Model& m, const BodyStates& y,
-                                      const Histories& h0, double dt, Histories& h1, Workspace& ws) {
+template <class T>
+OPENKRASH_LANE_INLINE void BeamPass(const Model& m, const BodyStates& y, const Histories& h0,
+                                    double dt, Histories& h1, Workspace& ws, bool commit) {
   const int nblk = static_cast<int>(m.beam_blocks.size());
   for (int k = 0; k < nblk; ++k) {
     const LinearBeamBlock& s0 = h0.linear[k];
@@ -421,19 +422,12 @@ OPENKRASH_LANE_INLINE void BeamPassAs(const Model& m, const BodyStates& y,
       // One beam at a time, every lane (a part block's spare lanes too, so
       // the histories match a batch's).
       for (int l = 0; l < 4; ++l)
-        LinearBlock<T, kCommit>(m, k, l, l < m.beam_blocks[k].n ? 1 : 0, y, s0, dt, s1, ws);
+        LinearBlock<T>(m, k, l, l < m.beam_blocks[k].n ? 1 : 0, y, s0, dt, s1, ws, commit);
     } else {
-      LinearBlock<T, kCommit>(m, k, 0, m.beam_blocks[k].n, y, s0, dt, s1, ws);
+      LinearBlock<T>(m, k, 0, m.beam_blocks[k].n, y, s0, dt, s1, ws, commit);
     }
   }
   for (int b : m.beam_nonlinear_ids) NonlinearBeam(m, b, y, h0, h1, dt, ws);
-}
-
-template <class T>
-OPENKRASH_LANE_INLINE void BeamPass(const Model& m, const BodyStates& y, const Histories& h0,
-                                    double dt, Histories& h1, Workspace& ws, bool commit) {
-  if (commit) BeamPassAs<T, true>(m, y, h0, dt, h1, ws);
-  else BeamPassAs<T, false>(m, y, h0, dt, h1, ws);
 }
 
 __attribute__((target("avx2"))) void BeamPassAvx2(const Model& m, const BodyStates& y,

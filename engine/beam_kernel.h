@@ -175,9 +175,10 @@ struct LinearLoads {
   T dW, P;              // ½(g0 + g)·Δq and damping power gd·q̇
 };
 
-// kEnergy: also the work terms dW and P (a committed evaluation needs
-// them; a trial one does not).
-template <class T, bool kEnergy = true>
+// Also the work terms dW and P, which only a committed evaluation keeps: a
+// trial one computes them too, so both run one copy of the kernel (half
+// the code, which on small models is worth more than the 14 products).
+template <class T>
 OPENKRASH_LANE_INLINE void LinearLoadsT(const Pose<T>& p, const LinearInput<T>& in,
                                         LinearLoads<T>& out) {
   T dq[7];
@@ -205,7 +206,7 @@ OPENKRASH_LANE_INLINE void LinearLoadsT(const Pose<T>& p, const LinearInput<T>& 
   gd[3] = in.cd[3] * (in.kz[0] * qd[3] + in.kz[1] * qd[6]);
   gd[6] = in.cd[3] * (in.kz[1] * qd[3] + in.kz[2] * qd[6]);
   // Energies: trapezoid on the generalised work.
-  if constexpr (kEnergy) {
+  {
     T dW = 0.5 * (in.g0[0] + g[0]) * dq[0];
     T P = gd[0] * qd[0];
     for (int k = 1; k < 7; ++k) {
