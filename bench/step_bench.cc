@@ -13,8 +13,15 @@
 // Gravity is on. dt is a quarter of the stable estimate of the model
 // (model.dt_stable, as printed by `openkrash check`).
 //
+// Steps go as RunSimulation's do: Step(output) is true only on output
+// steps (output_dt = 1 s here, so hardly ever), and each step runs with
+// subnormals flushed to zero (engine/fp_env.h).
+//
 // Counters: t_per_beam = CPU time per step / beams; max_disp = largest
 // displacement of a mass at the end (the structure does move).
+//
+// Comparing two builds on a shared machine: bench/compare_step.sh (three
+// copies of each binary, alternated, best of all runs).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
