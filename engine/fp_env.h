@@ -2,12 +2,13 @@
 // Flush-to-zero and denormals-are-zero for the scope of one step.
 //
 // Ahead of a stress wave, the parts of a structure it has not reached yet
-// carry displacements and loads that an explicit integrator shrinks by a
-// factor of order (ω Δt)² per beam of distance: within a few beams they fall
-// below 2.2e-308 into the subnormal range, where every multiply and add
-// that reads or makes one costs the CPU a microcode assist. On a 100 x 100
-// grid in its first few hundred steps that made a step 1.6x slower than
-// the same grid once it was all moving (bench/RESULTS.md). Values under
+// carry displacements and loads that an explicit integrator makes smaller
+// by a large factor per beam of distance from the front: a few beams on
+// they fall below 2.2e-308 into the subnormal range, where every multiply
+// and add that reads or makes one costs the CPU a microcode assist. That
+// made the 100 x 100 grid benchmark (about 100 steps, the wave not yet
+// across) 1.4-1.7x slower per beam than with subnormals off, and longer
+// runs of it faster than short ones (bench/RESULTS.md). Values under
 // 1e-308 of any unit are physically zero, so the engine treats them as
 // zero: each Simulation step sets the SSE control register's FTZ and DAZ
 // bits and restores the caller's register on the way out (MXCSR is per

@@ -62,8 +62,8 @@ struct BeamState {
 // same numbers): what BeamState holds, less the rupture fields a linear
 // beam never uses, one array per field over the four lanes. The batched
 // kernel loads and stores each field of four beams with one vector move
-// instead of four scalar ones, and a beam takes 152 bytes, not 176: on
-// large models the beam pass is bound by memory traffic.
+// instead of four scalar ones, and a beam takes 152 bytes, not 176 (less
+// memory traffic on models that outgrow the caches).
 struct LinearBeamBlock {
   double q[kBeamQ][4]{};
   double g[kBeamQ][4]{};
