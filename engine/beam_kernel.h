@@ -41,10 +41,10 @@ OPENKRASH_LANE_INLINE V3<lanes::D4> Log(const Q4<lanes::D4>& q) {
   const D4 sign = Where(q.w < 0, lanes::Splat(-1.0), lanes::Splat(1.0));
   const D4 w = sign * q.w, x = sign * q.x, y = sign * q.y, z = sign * q.z;
   const D4 s2 = x * x + y * y + z * z;
-  const D4 w2 = w * w;
-  const D4 x2 = s2 / w2;
+  const D4 iw = 1.0 / w;
+  const D4 x2 = s2 * (iw * iw);
   const D4 f = 1.0 - x2 * (1.0 / 3 - x2 * (1.0 / 5 - x2 * (1.0 / 7 - x2 * (1.0 / 9))));
-  const D4 k = (2.0 * f) / w;
+  const D4 k = (2.0 * f) * iw;
   V3<D4> r{k * x, k * y, k * z};
   // The same test as QuatLog's, operation for operation, so a lane takes
   // the branch the scalar code would.

@@ -24,10 +24,13 @@ inline Vec3 QuatLog(const Quat& q_in) {
   // chord): atan(x)/x = 1 - x²/3 + x⁴/5 - x⁶/7 + x⁸/9 - ..., x = s/w; for
   // x < 0.05 the first omitted term is below 1e-14, so this matches
   // atan2 to round-off at a fraction of its cost.
+  // One division (1/w, which does not wait for s2), not two in a row: the
+  // beam kernel's critical path runs through here.
   if (s2 < 0.0025 * w * w) {
-    const double x2 = s2 / (w * w);
+    const double iw = 1.0 / w;
+    const double x2 = s2 * (iw * iw);
     const double f = 1.0 - x2 * (1.0 / 3 - x2 * (1.0 / 5 - x2 * (1.0 / 7 - x2 * (1.0 / 9))));
-    return (2.0 * f / w) * v;
+    return (2.0 * f * iw) * v;
   }
   const double s = std::sqrt(s2);
   return (2.0 * std::atan2(s, w) / s) * v;
