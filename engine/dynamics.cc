@@ -33,12 +33,17 @@ using lanes::LoadV;
 using lanes::StoreV;
 
 // R_WB from q_WB (Eigen's toRotationMatrix, operation for operation, so the
-// matrices are those Eigen gives) and w_W = R_WB w_B.
+// matrices are those Eigen gives) and w_W = R_WB w_B; the load totals
+// cleared for the force passes to add to (here rather than by two memsets:
+// on small models their calls cost more than the stores).
 template <class T, bool kT>
 OPENKRASH_LANE_INLINE void Rotations(int i, const BodyStates& y, Workspace& ws) {
   const lanes::M3<T> R = lanes::RotationMatrix(lanes::LoadQ<T, kT>(y.q_WB, i));
   for (int k = 0; k < 9; ++k) lanes::StoreSoa(ws.R_WB[k].data(), i, R.m[k]);
   StoreV<kT>(ws.w_W, i, lanes::Mul(R, LoadV<T, kT>(y.w_B, i)));
+  const lanes::V3<T> zero{Bc<T>(0.0), Bc<T>(0.0), Bc<T>(0.0)};
+  StoreV<kT>(ws.force_W, i, zero);
+  StoreV<kT>(ws.torque_W, i, zero);
 }
 
 // Newton (ground axes) and Euler (body axes, full inertia tensor), as if
@@ -67,8 +72,6 @@ OPENKRASH_LANE_INLINE void NewtonEuler(int i, const Model& m, const BodyStates& 
 template <class T, bool kT>
 OPENKRASH_LANE_INLINE void RotationsPass(const Model& m, const BodyStates& y, Workspace& ws) {
   if (m.nmass == 0) return;
-  std::fill_n(ws.force_W.data()->data(), 3 * m.nmass, 0.0);
-  std::fill_n(ws.torque_W.data()->data(), 3 * m.nmass, 0.0);
   int i = 0;
   if constexpr (!std::is_same_v<T, double>)
     for (; i + lanes::kWidth <= m.nmass; i += lanes::kWidth) Rotations<T, kT>(i, y, ws);
