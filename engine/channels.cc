@@ -180,11 +180,13 @@ void SampleChannels(const Model& m, const State& s, const Workspace& ws, const M
     for (int w = aux.volume_watch_begin[v]; w < aux.volume_watch_begin[v + 1]; ++w)
       *r++ = mon.penetration[w];
   }
-  put3(mon.cg_p);
-  put3(mon.cg_v);
+  Vec3 cg_p, cg_v;
+  mon.CgMotion(m, s, &cg_p, &cg_v);
+  put3(cg_p);
+  put3(cg_v);
   put3(mon.cg_a);
   put3(mon.cg_force);
-  put3(mon.cg_v);
+  put3(cg_v);
   const EnergyTotals e = ComputeEnergy(m, s);
   for (double v : {e.KE, e.PE, e.SE, e.DE, e.CE, e.FE, e.EW, e.total}) *r++ = v;
   if (PerItemEnergy(m)) {

@@ -277,22 +277,29 @@ void Monitors::Init(const Model& m, const State& s) {
 void Monitors::UpdateCg(const Model& m, const State& s) {
   const Vec3 g_W(0, 0, m.gravity);
   double M = 0;
-  Vec3 mp = Vec3::Zero(), mv = Vec3::Zero(), ma = Vec3::Zero();
+  Vec3 ma = Vec3::Zero();
   for (int i = 0; i < m.nmass; ++i) {
     if (m.mass_kind[i] == MassKind::kFixed) continue;
     const double mi = m.mass_m[i];
     M += mi;
-    mp += mi * s.y.p_W[i];
-    mv += mi * s.y.v_W[i];
     ma += mi * s.f.a_W[i];
   }
   cg_mass = M;
   if (M > 0) {
-    cg_p = mp / M;
-    cg_v = mv / M;
     cg_a = ma / M;
     cg_force = ma - M * g_W;
   }
+}
+
+void Monitors::CgMotion(const Model& m, const State& s, Vec3* p, Vec3* v) const {
+  Vec3 mp = Vec3::Zero(), mv = Vec3::Zero();
+  for (int i = 0; i < m.nmass; ++i) {
+    if (m.mass_kind[i] == MassKind::kFixed) continue;
+    mp += m.mass_m[i] * s.y.p_W[i];
+    mv += m.mass_m[i] * s.y.v_W[i];
+  }
+  *p = cg_mass > 0 ? Vec3(mp / cg_mass) : Vec3::Zero();
+  *v = cg_mass > 0 ? Vec3(mv / cg_mass) : Vec3::Zero();
 }
 
 void Monitors::Update(const Model& m, const State& s, const Workspace& ws) {
@@ -533,6 +540,8 @@ void Monitors::Finish(const Model& m, const State& s, RunSummary* out) {
   add("cg/mass", cg_mass, u.mass);
   add("cg/peak_accel_g", cg_peak_g, "g");
   add("cg/peak_accel_t", cg_peak_t, "s");
+  Vec3 cg_p, cg_v;
+  CgMotion(m, s, &cg_p, &cg_v);
   add("cg/speed_final", cg_v.norm(), u.length + "/s");
 
   for (int b = 0; b < m.nbeam; ++b) {

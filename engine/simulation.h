@@ -120,8 +120,11 @@ class Monitors {
 
   // --- c.g. motion of the non-fixed masses ---
   double cg_mass = 0;
-  Vec3 cg_p = Vec3::Zero(), cg_v = Vec3::Zero(), cg_a = Vec3::Zero();
+  Vec3 cg_a = Vec3::Zero();
   Vec3 cg_force = Vec3::Zero();  // resultant external force: sum m (a - g)
+  // Position and velocity of the c.g. now (output rows and the summary
+  // read them; the per-step peak needs only the acceleration).
+  void CgMotion(const Model& model, const State& state, Vec3* p, Vec3* v) const;
   double cg_peak_g = 0, cg_peak_t = 0;  // |cg_force| / (M g)
 
   // --- peaks of beams and springs ---

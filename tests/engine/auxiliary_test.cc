@@ -191,9 +191,11 @@ TEST_CASE("the c.g. of a free-falling two-mass beam follows z0 + v0 t + g t^2/2,
     RunSteps(sim, [&](Simulation& sm) {
       const double t = sm.state().t;
       const Monitors& mon = sm.monitors();
-      err = std::max(err, std::abs(mon.cg_p.z() - (z0 + t + 0.5 * kG * t * t)));
-      err = std::max(err, std::abs(mon.cg_p.x() - (x0 + 4 * t)));
-      err = std::max(err, std::abs(mon.cg_v.z() - (1 + kG * t)));
+      Vec3 cg_p, cg_v;
+      mon.CgMotion(m, sm.state(), &cg_p, &cg_v);
+      err = std::max(err, std::abs(cg_p.z() - (z0 + t + 0.5 * kG * t * t)));
+      err = std::max(err, std::abs(cg_p.x() - (x0 + 4 * t)));
+      err = std::max(err, std::abs(cg_v.z() - (1 + kG * t)));
       ferr = std::max(ferr, mon.cg_force.norm());
     });
     CHECK(sim.monitors().cg_mass == 8);
