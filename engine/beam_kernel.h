@@ -93,9 +93,10 @@ OPENKRASH_LANE_INLINE Q4<double> ArcOppositeTimes(const V3<double>& xm, const V3
 OPENKRASH_LANE_INLINE bool ArcRegular(double c) { return c > -1.0 + 1e-12; }
 OPENKRASH_LANE_INLINE lanes::M4 ArcRegular(lanes::D4 c) { return c > -1.0 + 1e-12; }
 
+// qs: the mean frame, not normalized; the patch normalizes it.
 template <class T>
-OPENKRASH_LANE_INLINE void PatchOppositeArc(const V3<T>& xm, const V3<T>& ex, const Q4<T>& qm,
-                                            const T& c, Q4<T>& qE) {
+OPENKRASH_LANE_INLINE void PatchOppositeArc(const V3<T>& xm, const V3<T>& ex, const Q4<T>& qs,
+                                            const T& c, Q4<T>& qE, Q4<T>& qa) {
   const auto regular = ArcRegular(c);
   if (lanes::All(regular)) return;
   for (int l = 0; l < lanes::Width<T>::value; ++l) {
@@ -103,8 +104,10 @@ OPENKRASH_LANE_INLINE void PatchOppositeArc(const V3<T>& xm, const V3<T>& ex, co
     using lanes::At;
     const Q4<double> r = ArcOppositeTimes({At(xm.x, l), At(xm.y, l), At(xm.z, l)},
                                           {At(ex.x, l), At(ex.y, l), At(ex.z, l)},
-                                          {At(qm.w, l), At(qm.x, l), At(qm.y, l), At(qm.z, l)});
+                                          Normalized(Q4<double>{At(qs.w, l), At(qs.x, l),
+                                                                At(qs.y, l), At(qs.z, l)}));
     At(qE.w, l) = r.w, At(qE.x, l) = r.x, At(qE.y, l) = r.y, At(qE.z, l) = r.z;
+    At(qa.w, l) = r.w, At(qa.x, l) = r.x, At(qa.y, l) = r.y, At(qa.z, l) = r.z;
   }
 }
 
@@ -125,16 +128,27 @@ OPENKRASH_LANE_INLINE void BeamPoseT(const PoseInput<T>& in, Pose<T>& p) {
   const T dij = qi.w * qj.w + qi.x * qj.x + qi.y * qj.y + qi.z * qj.z;
   const T sj = Where(dij < 0, Bc<T>(-1.0), Bc<T>(1.0));
   qj = {sj * qj.w, sj * qj.x, sj * qj.y, sj * qj.z};
-  const Q4<T> qm = Normalized(Q4<T>{qi.w + qj.w, qi.x + qj.x, qi.y + qj.y, qi.z + qj.z});
+  // The mean frame qs = qi + qj, not normalized (|qs|² = 2 + 2 dij is in
+  // [2, 4]): its x axis needs only 1/|qs|², one division and no root.
+  const Q4<T> qs{qi.w + qj.w, qi.x + qj.x, qi.y + qj.y, qi.z + qj.z};
+  const T n2 = qs.w * qs.w + qs.x * qs.x + qs.y * qs.y + qs.z * qs.z;
+  const T in2 = 1.0 / n2;
   // x axis of the mean frame, and the shortest arc that turns it onto ex.
-  const V3<T> xm{1.0 - 2.0 * (qm.y * qm.y + qm.z * qm.z), 2.0 * (qm.x * qm.y + qm.w * qm.z),
-                 2.0 * (qm.x * qm.z - qm.w * qm.y)};
+  const V3<T> xm{(qs.w * qs.w + qs.x * qs.x - qs.y * qs.y - qs.z * qs.z) * in2,
+                 2.0 * (qs.x * qs.y + qs.w * qs.z) * in2, 2.0 * (qs.x * qs.z - qs.w * qs.y) * in2};
   const T c = Dot(xm, ex);
   const V3<T> v = Cross(xm, ex);
   const T c1 = 1.0 + c;
-  const T na = 1.0 / Sqrt(c1 * c1 + Dot(v, v));
-  Q4<T> qE = Mul(Q4<T>{c1 * na, v.x * na, v.y * na, v.z * na}, qm);
-  PatchOppositeArc(xm, ex, qm, c, qE);
+  // qa = (c1, v) ⊗ qs is the beam frame times |(c1, v)| |qs|; qE the frame
+  // itself. The end rotations below are logs, which do not depend on the
+  // scale of the quaternion (QuatLog uses only s/w and the direction of
+  // the vector part), so they take qa and do not wait for the root and
+  // division of the normalization: those are off the kernel's critical
+  // path, which on small models sets the cost of a step.
+  Q4<T> qa = Mul(Q4<T>{c1, v.x, v.y, v.z}, qs);
+  const T na = 1.0 / Sqrt(n2 * (c1 * c1 + Dot(v, v)));
+  Q4<T> qE{na * qa.w, na * qa.x, na * qa.y, na * qa.z};
+  PatchOppositeArc(xm, ex, qs, c, qE, qa);
 
   const T xx = qE.x * qE.x, yy = qE.y * qE.y, zz = qE.z * qE.z;
   const T xy = qE.x * qE.y, xz = qE.x * qE.z, yz = qE.y * qE.z;
@@ -143,8 +157,8 @@ OPENKRASH_LANE_INLINE void BeamPoseT(const PoseInput<T>& in, Pose<T>& p) {
   R.m[0] = 1.0 - 2.0 * (yy + zz), R.m[1] = 2.0 * (xy - wz), R.m[2] = 2.0 * (xz + wy);
   R.m[3] = 2.0 * (xy + wz), R.m[4] = 1.0 - 2.0 * (xx + zz), R.m[5] = 2.0 * (yz - wx);
   R.m[6] = 2.0 * (xz - wy), R.m[7] = 2.0 * (yz + wx), R.m[8] = 1.0 - 2.0 * (xx + yy);
-  const V3<T> th_i = Log(ConjMul(qE, qi));
-  const V3<T> th_j = Log(ConjMul(qE, qj));
+  const V3<T> th_i = Log(ConjMul(qa, qi));
+  const V3<T> th_j = Log(ConjMul(qa, qj));
   p.q[0] = L - in.L0;
   p.q[1] = th_i.x, p.q[2] = th_i.y, p.q[3] = th_i.z;
   p.q[4] = th_j.x, p.q[5] = th_j.y, p.q[6] = th_j.z;

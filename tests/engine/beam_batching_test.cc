@@ -136,3 +136,28 @@ TEST_CASE("batched linear beams give the same numbers as one beam at a time", "[
     SECTION("auto") { RequireSame(m, one, Run(m, st, BeamBatching::kAuto, ev)); }
   }
 }
+
+// The beam kernel takes the end rotations as logs of a quaternion it has
+// not normalized (beam_kernel.h: BeamPoseT's qa, |qa| in (0, 4]): QuatLog
+// must give the rotation of the unit quaternion whatever the scale, on the
+// small-angle series and on the atan2 branch, and with w < 0.
+TEST_CASE("QuatLog does not depend on the scale of the quaternion", "[beam][math]") {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (double angle : {1e-6, 0.01, 0.09, 0.11, 0.5, 2.0, 3.1}) {
+    for (int k = 0; k < 20; ++k) {
+      const Vec3 axis = Vec3(u(rng), u(rng), u(rng)).normalized();
+      const Quat q(Eigen::AngleAxisd(angle, axis));
+      const Vec3 r = QuatLog(q);
+      // The rotation vector itself, to round-off.
+      CHECK((r - angle * axis).norm() <= 1e-14 * std::max(1.0, angle));
+      for (double scale : {0.01, 0.5, 1.7, 4.0, -2.5}) {
+        Quat qs = q;
+        qs.coeffs() *= scale;
+        INFO("angle " << angle << " scale " << scale);
+        // A few ulps of the angle: the scale enters only through rounding.
+        CHECK((QuatLog(qs) - r).norm() <= 8e-16 * std::max(1.0, angle));
+      }
+    }
+  }
+}
