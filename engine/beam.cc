@@ -269,6 +269,17 @@ OPENKRASH_LANE_INLINE void BlockConstants(const LaneIO<T>& io, const Model::Beam
   for (int k = 0; k < 4; ++k) li.cd[k] = io.Block(c[kBlockCd + k]);
 }
 
+// The peaks after a committed evaluation with total generalised force gt
+// (elastic + damping): largest |axial load| and squared end bending moment.
+// One formula for the batch (T = D4) and for one beam (T = double).
+template <class T>
+OPENKRASH_LANE_INLINE void BookPeaks(const T* gt, const T& axial0, const T& moment2_0, T& axial,
+                                     T& moment2) {
+  axial = lanes::Max(axial0, lanes::Abs(gt[0]));
+  const T mi2 = gt[2] * gt[2] + gt[3] * gt[3], mj2 = gt[5] * gt[5] + gt[6] * gt[6];
+  moment2 = lanes::Max(moment2_0, lanes::Max(mi2, mj2));
+}
+
 // Node loads into the mass totals.
 inline void AddNodeLoads(const Model& m, int b, const Vec3& F_j, const Vec3& M_a, const Vec3& M_b,
                          Workspace& ws) {
@@ -313,9 +324,10 @@ OPENKRASH_LANE_INLINE void LinearBlock(const Model& m, int k, int first, int cou
     // Peaks of the total loads, as NonlinearBeam books them.
     T gt[kBeamQ];
     for (int c = 0; c < kBeamQ; ++c) gt[c] = out.g[c] + out.gd[c];
-    io.Store(s1.peak_axial, lanes::Max(io.Load(s0.peak_axial), lanes::Abs(gt[0])));
-    const T mi2 = gt[2] * gt[2] + gt[3] * gt[3], mj2 = gt[5] * gt[5] + gt[6] * gt[6];
-    io.Store(s1.peak_moment2, lanes::Max(io.Load(s0.peak_moment2), lanes::Max(mi2, mj2)));
+    T axial, moment2;
+    BookPeaks(gt, io.Load(s0.peak_axial), io.Load(s0.peak_moment2), axial, moment2);
+    io.Store(s1.peak_axial, axial);
+    io.Store(s1.peak_moment2, moment2);
     if (ws.record_beam_outputs) {
       for (int l = 0; l < count; ++l) {
         const int b = blk.beam[first + l];
@@ -402,9 +414,7 @@ void NonlinearBeam(const Model& m, int b, const BodyStates& y, const Histories& 
   BeamVec& gt = ws.beam_g_total[b];
   for (int k = 0; k < kBeamQ; ++k) gt[k] = g[k] + out.gd[k];
   ws.beam_length[b] = L;
-  s1.peak_axial = lanes::Max(s0.peak_axial, lanes::Abs(gt[0]));
-  s1.peak_moment2 = lanes::Max(s0.peak_moment2, lanes::Max(gt[2] * gt[2] + gt[3] * gt[3],
-                                                           gt[5] * gt[5] + gt[6] * gt[6]));
+  BookPeaks(gt.data(), s0.peak_axial, s0.peak_moment2, s1.peak_axial, s1.peak_moment2);
   AddNodeLoads(m, b, Get(out.F_j, 0), Get(out.M_a, 0), Get(out.M_b, 0), ws);
 }
 

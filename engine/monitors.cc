@@ -261,6 +261,9 @@ void Monitors::Init(const Model& m, const State& s) {
   volume0 = volume;
   volume_min = volume;
 
+  cg_mass = 0;
+  for (int i = 0; i < m.nmass; ++i)
+    if (m.mass_kind[i] != MassKind::kFixed) cg_mass += m.mass_m[i];
   UpdateCg(m, s);
   cg_peak_g = 0;
   cg_peak_t = 0;
@@ -276,15 +279,10 @@ void Monitors::Init(const Model& m, const State& s) {
 
 void Monitors::UpdateCg(const Model& m, const State& s) {
   const Vec3 g_W(0, 0, m.gravity);
-  double M = 0;
   Vec3 ma = Vec3::Zero();
-  for (int i = 0; i < m.nmass; ++i) {
-    if (m.mass_kind[i] == MassKind::kFixed) continue;
-    const double mi = m.mass_m[i];
-    M += mi;
-    ma += mi * s.f.a_W[i];
-  }
-  cg_mass = M;
+  for (int i = 0; i < m.nmass; ++i)
+    if (m.mass_kind[i] != MassKind::kFixed) ma += m.mass_m[i] * s.f.a_W[i];
+  const double M = cg_mass;  // Init
   if (M > 0) {
     cg_a = ma / M;
     cg_force = ma - M * g_W;
