@@ -10,6 +10,16 @@
 // whose message starts with "line L, column C: ". JsoncSyntaxError overrides
 // what() to give the compiler-style "FILE:L:C: message" line instead of
 // InputError's "FILE:: ...".
+//
+// Beyond syntax, the reader refuses what a JSON library would let through
+// silently, for every key of every file (so keys added later get the same
+// checks): a key given twice in one object, a number no double holds
+// (1e400), a control character (U+0000-U+001F, U+007F-U+009F) in a key or a
+// string (tabs and line breaks pass in the free-text values of "name",
+// "description", "comment" and "message"), and nesting deeper than 100
+// levels. Each is an InputError line with the JSON Pointer of the value:
+//   cases/heli.json:/masses/2/mass: number 1e400 is out of range (...)
+//   cases/heli.json:/beams/0/id: duplicate key "id" (given twice in one object)
 #include <cstddef>
 #include <string>
 
