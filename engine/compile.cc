@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "engine/beam.h"
+#include "engine/compile_warnings.h"
 #include "engine/materials.h"
 
 namespace openkrash {
@@ -72,6 +73,7 @@ class Compiler {
                             Num(m_.dt_stable) + " s set by " + m_.stiffest +
                             "; the run may diverge");
     }
+    AddInputWarnings(spec_, &m_);
     return std::move(m_);
   }
 

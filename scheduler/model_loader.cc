@@ -145,14 +145,15 @@ class Reader {
     }
     return &*it;
   }
-  // An id: strings, or numbers (written back as text) — SPEC §1.14.
+  // An id: strings, or numbers (written back as text) — SPEC §1.14. The
+  // JSON reader has already refused control characters (jsonc.h).
   std::string Id(const json& obj, const std::string& path) {
     auto it = obj.find("id");
     if (it == obj.end()) {
       Err(path + "/id", "missing id");
       return "";
     }
-    if (it->is_string()) return it->get<std::string>();
+    if (it->is_string()) return IdText(it->get<std::string>(), path + "/id");
     if (it->is_number_integer()) return std::to_string(it->get<long long>());
     Err(path + "/id", std::string("must be a string, got ") + TypeName(*it));
     return "";
@@ -163,10 +164,20 @@ class Reader {
       if (required) Err(path + "/" + key, std::string("missing ") + key);
       return "";
     }
-    if (it->is_string()) return it->get<std::string>();
+    if (it->is_string()) return IdText(it->get<std::string>(), path + "/" + key);
     if (it->is_number_integer()) return std::to_string(it->get<long long>());
     Err(path + "/" + key, std::string("must be an id string, got ") + TypeName(*it));
     return "";
+  }
+  // `id` if it can name a result (an HDF5 object and, in a sweep, part of
+  // names on disk); otherwise an error and "".
+  std::string IdText(const std::string& id, const std::string& path) {
+    if (id.size() > kMaxIdBytes) {
+      Err(path, "id \"" + id.substr(0, 24) + "...\" is " + std::to_string(id.size()) + " bytes long; ids are at most " +
+                    std::to_string(kMaxIdBytes) + " bytes (result files name objects after them)");
+      return "";
+    }
+    return id;
   }
 
  private:
@@ -423,7 +434,7 @@ void ReadSpring(Reader& r, const json& o, const std::string& p, SpringSpec* s) {
 }
 
 void ReadCurve(Reader& r, const std::string& id, const json& o, const std::string& p, CurveSpec* c) {
-  c->id = id;
+  c->id = r.IdText(id, p);
   c->path = p;
   if (!r.IsObject(o, p)) return;
   if (!r.String(o, "type", p, &c->type, true)) return;
