@@ -1,5 +1,6 @@
 #include "scheduler/impact_conditions.h"
 
+#include "engine/curve.h"
 #include "scheduler/json_pointer.h"
 #include "scheduler/sweep_spec.h"
 
@@ -34,7 +35,66 @@ bool SetVectorComponent(json& obj, const char* key, int index, double value, con
   return true;
 }
 
+// Standard-curve parameters that are deflections (docs/curves.md): a load
+// scale leaves them.
+bool IsDeflectionParameter(const std::string& key) { return key == "d_soft" || key == "d_dense" || key == "gap"; }
+
+bool IsFreeTextOrId(const std::string& key) {
+  return key == "type" || key == "id" || key == "comment" || key == "description";
+}
+
 }  // namespace
+
+bool CanScale(const json& target, std::string* error) {
+  if (target.is_number()) return true;
+  if (!target.is_object() || !target.contains("type") || !target["type"].is_string()) {
+    *error = std::string("names ") + (target.is_object() ? "an object that is not a curve" : target.type_name()) +
+             ": scale: takes a number or a curve";
+    return false;
+  }
+  const std::string type = target["type"].get<std::string>();
+  if (type == "load_deflection") {
+    const auto it = target.find("points");
+    bool ok = it != target.end() && it->is_array();
+    if (ok)
+      for (const json& p : *it) ok = ok && p.is_array() && p.size() == 2 && p[1].is_number();
+    if (!ok) *error = "the curve's \"points\" must be [[d, F], ...] to scale its loads";
+    return ok;
+  }
+  if (type == "kr") {
+    *error = "a \"kr\" table holds stiffness factors, not loads: it cannot be scaled";
+    return false;
+  }
+  if (type == "pair") {
+    *error = "a \"pair\" names two other curves: scale the tension and the compression curve instead";
+    return false;
+  }
+  if (StandardCurveParamNames(type).empty()) {
+    *error = "unknown curve type \"" + type + "\": cannot scale it";
+    return false;
+  }
+  for (auto it = target.begin(); it != target.end(); ++it) {
+    if (IsFreeTextOrId(it.key()) || IsDeflectionParameter(it.key())) continue;
+    if (!it->is_number()) {
+      *error = "curve parameter \"" + it.key() + "\" is not a number: cannot scale it";
+      return false;
+    }
+  }
+  return true;
+}
+
+bool ScaleInPlace(json& target, double factor, std::string* error) {
+  if (!CanScale(target, error)) return false;
+  if (target.is_number()) {
+    target = target.get<double>() * factor;
+  } else if (target["type"] == "load_deflection") {
+    for (json& p : target["points"]) p[1] = p[1].get<double>() * factor;
+  } else {
+    for (auto it = target.begin(); it != target.end(); ++it)
+      if (!IsFreeTextOrId(it.key()) && !IsDeflectionParameter(it.key())) *it = it->get<double>() * factor;
+  }
+  return true;
+}
 
 std::string ImpactConditionPointer(std::string_view name) {
   if (name == "vertical_velocity") return "/initial/velocity/2";
@@ -53,6 +113,14 @@ bool ApplyParameter(json& model, const std::string& name, double value, std::str
   std::string scratch;
   if (!error) error = &scratch;
   if (!name.empty() && name[0] == '/') return SetByPointer(model, name, value, error);
+  if (const std::string_view pointer = ScalePointer(name); !pointer.empty()) {
+    json* target = ResolvePointer(model, pointer, error);
+    if (target == nullptr) return false;
+    json scaled = *target;
+    if (!ScaleInPlace(scaled, value, error)) return false;
+    *target = std::move(scaled);
+    return true;
+  }
   if (!IsImpactCondition(name)) {
     *error = "unknown parameter \"" + name + "\" (not an impact condition or a JSON Pointer)";
     return false;

@@ -17,6 +17,9 @@
 //   slope_deg              /ground/slope_deg
 //   friction               /ground/friction
 //
+// A JSON Pointer parameter sets the number it names; "scale:POINTER"
+// multiplies it, or every load of the curve it names (CanScale below).
+//
 // Missing parents are created ("initial": {}, "velocity": [0, 0, 0]), so a
 // model that leaves its initial conditions at their defaults can still be
 // swept. Overrides are applied to a copy of the base document; the result is
@@ -36,9 +39,26 @@ namespace openkrash {
 // pitch_rate_deg the rad/s form). "" if `name` is not an impact condition.
 std::string ImpactConditionPointer(std::string_view name);
 
-// Sets one parameter (impact condition or JSON Pointer) in `model`. Returns
-// false with *error (e.g. `no beam with id "frame_X" under /beams`) and
-// `model` unchanged on failure.
+// What a "scale:POINTER" parameter multiplies, at the value the pointer
+// names (SPEC §3: crush strength can be swept):
+//   a number                          the number
+//   {"type": "load_deflection", "points": [[d, F], ...]}
+//                                     every load F; deflections stay
+//   a standard curve (docs/curves.md) every parameter except the
+//                                     deflections d_soft, d_dense and gap,
+//                                     so k, Fy, F_plateau, k_dense, ... scale
+//                                     and the curve is F(d) times the factor
+// A "kr" table holds stiffness factors, not loads, and a "pair" names two
+// other curves (scale each of them): neither can be scaled.
+// True when `target` can be scaled; otherwise false with *error.
+bool CanScale(const nlohmann::json& target, std::string* error);
+// Multiplies `target` in place by `factor`; false with *error (and `target`
+// unchanged) when CanScale is false.
+bool ScaleInPlace(nlohmann::json& target, double factor, std::string* error);
+
+// Sets one parameter (impact condition, JSON Pointer or scale:POINTER) in
+// `model`. Returns false with *error (e.g. `no beam with id "frame_X" under
+// /beams`) and `model` unchanged on failure.
 bool ApplyParameter(nlohmann::json& model, const std::string& name, double value,
                     std::string* error);
 

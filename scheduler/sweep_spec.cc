@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <initializer_list>
 #include <limits>
@@ -10,8 +11,10 @@
 
 #include "scheduler/case_id.h"
 #include "scheduler/design.h"
+#include "scheduler/impact_conditions.h"
 #include "scheduler/json_pointer.h"
 #include "scheduler/jsonc.h"
+#include "scheduler/model_loader.h"
 
 namespace openkrash {
 namespace {
@@ -165,19 +168,26 @@ void ParseParameter(const std::string& name, const Json& j,
   p->path = path;
   if (IsImpactCondition(name)) {
     p->target = ParameterTarget::kImpactCondition;
-  } else if (!name.empty() && name[0] == '/') {
-    p->target = ParameterTarget::kModelPointer;
+  } else if ((!name.empty() && name[0] == '/') ||
+             name.rfind(kScalePrefix, 0) == 0) {
+    const bool scale = name.rfind(kScalePrefix, 0) == 0;
+    p->target = scale ? ParameterTarget::kScale
+                      : ParameterTarget::kModelPointer;
+    p->pointer = scale ? std::string(ScalePointer(name)) : name;
     std::vector<std::string> tokens;
     std::string error;
-    if (!SplitPointer(name, &tokens, &error)) {
+    if (p->pointer.empty() || p->pointer[0] != '/') {
+      diags->Error(path, "\"scale:\" must be followed by a JSON Pointer "
+                         "into the model, e.g. \"scale:/curves/subfloor\"");
+    } else if (!SplitPointer(p->pointer, &tokens, &error)) {
       diags->Error(path, error);
     }
   } else {
     diags->Error(path, "unknown parameter " + Quote(name) +
                            ": neither an impact condition (" +
                            ImpactConditionList() +
-                           ") nor a JSON Pointer into the model (starting "
-                           "with '/')");
+                           "), a JSON Pointer into the model (starting "
+                           "with '/') nor \"scale:\" and a pointer");
   }
   if (!j.is_object()) {
     diags->Error(path, "must be an object such as {\"values\": [...]} or "
@@ -545,11 +555,34 @@ void CheckDesign(const SweepSpec& s, bool samples_given, Diagnostics* diags) {
   }
 }
 
-// Pointer parameters must name a place in the model that can take a number.
+// A pointer to a key the model has not written: fine if the model format
+// knows the key (a default the sweep sets), an error if the loader would
+// refuse it as unknown (a typo would otherwise make every case invalid).
+bool IsKnownModelKey(const nlohmann::json& model, const std::string& pointer,
+                     const std::string& canonical, const std::string& file,
+                     std::string* error) {
+  nlohmann::json probe = model;
+  if (!SetByPointer(probe, pointer, 1.0, error)) return false;
+  try {
+    ParseModelSpec(probe, file, "");
+  } catch (const InputError& e) {
+    for (const Diagnostic& d : e.diagnostics().items()) {
+      if (d.path == canonical && d.message.rfind("unknown", 0) == 0) {
+        *error = "the model has no value at " + canonical +
+                 " and model files know no such key (" + d.message + ")";
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+// Pointer parameters must name a number in the model (or a key the model
+// format knows), scale: parameters a number or a curve that scales.
 void CheckPointersInModel(const SweepSpec& s, Diagnostics* diags) {
   bool any = std::any_of(s.parameters.begin(), s.parameters.end(),
                          [](const Parameter& p) {
-                           return p.target == ParameterTarget::kModelPointer;
+                           return p.target != ParameterTarget::kImpactCondition;
                          });
   if (!any) return;
   nlohmann::json model;
@@ -561,23 +594,40 @@ void CheckPointersInModel(const SweepSpec& s, Diagnostics* diags) {
                                std::to_string(e.line()) + ", column " +
                                std::to_string(e.column()));
     return;
-  } catch (const InputError&) {
-    diags->Error("/model", "cannot read model file " + Quote(s.model_path));
+  } catch (const InputError& e) {
+    const std::string first(e.what(), std::strcspn(e.what(), "\n"));
+    diags->Error("/model", "cannot read model file " + Quote(s.model_path) +
+                               ": " + first);
     return;
   }
   std::map<std::string, std::string> canonical_to_name;
   for (const Parameter& p : s.parameters) {
-    if (p.target != ParameterTarget::kModelPointer) continue;
+    if (p.target == ParameterTarget::kImpactCondition) continue;
     std::string error, canonical;
-    if (!CanSetByPointer(model, p.name, &error, &canonical)) {
+    if (!CanSetByPointer(model, p.pointer, &error, &canonical)) {
       diags->Error(p.path, "not in the model: " + error);
       continue;
     }
     const nlohmann::json* target = ResolvePointer(model, canonical, nullptr);
-    if (target != nullptr && !target->is_number()) {
+    if (p.target == ParameterTarget::kScale) {
+      if (target == nullptr) {
+        diags->Error(p.path, "not in the model: nothing at " + canonical +
+                                 " to scale");
+        continue;
+      }
+      if (!CanScale(*target, &error)) {
+        diags->Error(p.path, canonical + " " + error);
+        continue;
+      }
+    } else if (target != nullptr && !target->is_number()) {
       diags->Error(p.path, "the model value at " + canonical + " is " +
                                std::string(target->type_name()) +
                                ", not a number");
+      continue;
+    } else if (target == nullptr &&
+               !IsKnownModelKey(model, p.pointer, canonical, s.model_path,
+                                &error)) {
+      diags->Error(p.path, "not in the model: " + error);
       continue;
     }
     auto [it, inserted] = canonical_to_name.emplace(canonical, p.name);
@@ -588,10 +638,35 @@ void CheckPointersInModel(const SweepSpec& s, Diagnostics* diags) {
   }
 }
 
+// A scale factor multiplies loads: it must be > 0 wherever it can be drawn.
+void CheckScaleFactors(const Parameter& p, Diagnostics* diags) {
+  if (p.target != ParameterTarget::kScale) return;
+  const std::string why = "a scale factor must be > 0";
+  if (p.kind == ValueKind::kList) {
+    for (size_t i = 0; i < p.values.size(); ++i) {
+      if (!(p.values[i] > 0)) {
+        diags->Error(Child(Child(p.path, "values"), i),
+                     why + ", got " + FormatShortest(p.values[i]));
+      }
+    }
+  } else if (p.kind == ValueKind::kNormal && !p.has_range) {
+    diags->Error(p.path, why + ": give the normal distribution a \"range\" "
+                         "with lo > 0");
+  } else if (p.has_range && !(p.lo > 0)) {
+    diags->Error(Child(Child(p.path, "range"), 0),
+                 why + ", got " + FormatShortest(p.lo));
+  }
+}
+
 }  // namespace
 
 bool IsImpactCondition(std::string_view name) {
   return Contains(kImpactConditions, name);
+}
+
+std::string_view ScalePointer(std::string_view name) {
+  return name.rfind(kScalePrefix, 0) == 0 ? name.substr(kScalePrefix.size())
+                                          : std::string_view();
 }
 
 std::string_view DesignName(Design design) {
@@ -753,6 +828,7 @@ SweepSpec ParseSweep(const std::string& text,
       Parameter p;
       ParseParameter(it.key(), it.value(), Child("/parameters", it.key()), &p,
                      &diags);
+      CheckScaleFactors(p, &diags);
       s.parameters.push_back(std::move(p));
     }
   }

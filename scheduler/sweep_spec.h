@@ -20,6 +20,9 @@
 // values of a discrete parameter with equal probability. Optional "base" is
 // the centre of the centered design (see design.h).
 //
+// A parameter named "scale:POINTER" multiplies what the pointer names by its
+// value (impact_conditions.h says how a curve is scaled).
+//
 // Criteria: the four named limits of SPEC §3, each optional and > 0, and a
 // general list "metrics": [{"metric": NAME, "max": X}, {"metric": NAME,
 // "min": Y}, ...] for any summary metric (an entry may hold both min and max).
@@ -61,7 +64,13 @@ bool IsRandomDesign(Design design);  // latin_hypercube, monte_carlo
 enum class ParameterTarget {
   kImpactCondition,  // name is one of kImpactConditions
   kModelPointer,     // name is a JSON Pointer into the model (json_pointer.h)
+  kScale,            // name is "scale:" + a JSON Pointer: the value multiplies
+                     // a number, or every load of a curve (impact_conditions.h)
 };
+
+// "scale:/curves/subfloor" -> "/curves/subfloor"; "" for other names.
+inline constexpr std::string_view kScalePrefix = "scale:";
+std::string_view ScalePointer(std::string_view name);
 
 enum class ValueKind { kList, kGrid, kUniform, kNormal };
 
@@ -69,6 +78,7 @@ struct Parameter {
   std::string name;    // as in the file: "pitch_deg", "/beams/frame_L/section/A"
   std::string path;    // its JSON Pointer in the sweep file, for messages
   ParameterTarget target = ParameterTarget::kImpactCondition;
+  std::string pointer;  // kModelPointer: the name; kScale: the name after "scale:"
   ValueKind kind = ValueKind::kList;
   std::vector<double> values;  // kList as given; kGrid expanded; else empty
   bool has_range = false;      // kGrid, kUniform always; kNormal if truncated
@@ -143,8 +153,11 @@ struct SweepSpec {
 // Parses and validates sweep text. `file_for_messages` names it in errors;
 // `base_dir` is the directory the "model" path is relative to ("" = the
 // working directory). The model file must exist; when it parses, every
-// JSON-Pointer parameter must name a settable place in it (SetByPointer) that
-// is a number or absent. Throws JsoncSyntaxError or InputError.
+// JSON-Pointer parameter must name a number in it, or a key the model has
+// not written but the model format knows (a default, set by the sweep); a
+// scale: parameter must name a number or a curve whose loads can be scaled
+// (a load_deflection table or a standard curve), and its values must be
+// > 0. Throws JsoncSyntaxError or InputError.
 SweepSpec ParseSweep(const std::string& text,
                      const std::string& file_for_messages,
                      const std::string& base_dir);

@@ -52,7 +52,8 @@ GOOD_INLINE = {
         "vertical_velocity": {"range": [6, 14]},
         "friction": {"distribution": "normal", "mean": 0.4, "sd": 0.1, "range": [0.1, 0.8]},
         "pitch_deg": {"distribution": "uniform", "range": [-10, 10]},
-        "/masses/seat/mass": {"values": [80, 95]}
+        "/masses/seat/mass": {"values": [80, 95]},
+        "scale:/curves/subfloor": {"range": [0.6, 1.4]}
       }
     }""",
     "float64 deflated outputs": """{
@@ -87,6 +88,7 @@ BAD = {
     "missing model": {k: v for k, v in BASE.items() if k != "model"},
     "unknown parameter name": with_(parameters={"pitch": {"values": [0]}}),
     "bad pointer escape": with_(parameters={"/beams/a~2": {"values": [0]}}),
+    "scale without a pointer": with_(parameters={"scale:curves/x": {"values": [1]}}),
     "empty values": with_(parameters={"pitch_deg": {"values": []}}),
     "steps below 1": with_(parameters={"pitch_deg": {"range": [0, 1], "steps": 0}}),
     "values and range together": with_(parameters={"pitch_deg": {"values": [0], "range": [0, 1]}}),

@@ -80,5 +80,34 @@ TEST_CASE("a parameter that cannot be applied names its sweep path and leaves th
   CHECK(m["initial"]["attitude_deg"]["pitch"] == 2.0);
 }
 
+
+TEST_CASE("scale: multiplies a number, every load of a table and the load parameters of a standard curve",
+          "[impact][scale]") {
+  json m = json::parse(R"({"schema": "openkrash.model/1",
+    "springs": [{"id": "pad", "stiffness": 2e5}],
+    "curves": {"table": {"type": "load_deflection", "points": [[0, 0], [0.02, 40000], [0.3, 41000]]},
+               "std": {"type": "crush_plateau", "k": 1e7, "F_plateau": 5e4, "d_dense": 0.2, "k_dense": 2e6,
+                       "comment": "kept"},
+               "kr": {"type": "kr", "points": [[0, 1], [0.1, 0.5]]}}})");
+  REQUIRE(ApplyParameter(m, "scale:/springs/pad/stiffness", 1.5, nullptr));
+  CHECK(m["springs"][0]["stiffness"] == 3e5);
+  REQUIRE(ApplyParameter(m, "scale:/curves/table", 0.5, nullptr));
+  CHECK(m["curves"]["table"]["points"] == json::parse("[[0, 0], [0.02, 20000.0], [0.3, 20500.0]]"));
+  REQUIRE(ApplyParameter(m, "scale:/curves/std", 2, nullptr));
+  const json& c = m["curves"]["std"];
+  CHECK(c["k"] == 2e7);
+  CHECK(c["F_plateau"] == 1e5);
+  CHECK(c["k_dense"] == 4e6);
+  CHECK(c["d_dense"] == 0.2);  // a deflection: unchanged
+  CHECK(c["comment"] == "kept");
+  // A kr table is refused and left as it was.
+  const json before = m;
+  std::string error;
+  CHECK(!ApplyParameter(m, "scale:/curves/kr", 2, &error));
+  CHECK(error.find("not loads") != std::string::npos);
+  CHECK(!ApplyParameter(m, "scale:/curves/none", 2, &error));
+  CHECK(m == before);
+}
+
 }  // namespace
 }  // namespace openkrash

@@ -408,5 +408,34 @@ TEST_CASE("SIGINT stops a sweep with status 130 and leaves no partial file", "[s
   CheckEveryCaseOnce(dir / "out");
 }
 
+
+TEST_CASE("a scale: sweep of a crush curve moves the stopping crush as (m v^2/2 + F^2/2k)/(F - m g) says",
+          "[sweep][scale]") {
+  // cases/drop-crush.json: m = 100 kg at 6.096 m/s on an elastic-plastic
+  // table, k = 2e6 N/m to Fy = 40 kN. Scaling its loads by s makes
+  // k = 2e6 s and Fy = 40 kN s (the yield deflection stays 20 mm).
+  const fs::path dir = Scratch("scale");
+  const fs::path sweep = dir / "sweep.json";
+  std::ofstream(sweep) << "{\"schema\": \"openkrash.sweep/1\", \"model\": \"" << OPENKRASH_SOURCE_DIR
+                       << "/cases/drop-crush.json\", \"parameters\": {\"scale:/curves/plateau\": {\"values\": "
+                          "[0.6, 1.4]}}, \"outputs\": {\"time_histories\": false}}";
+  const SweepReport r = Sweep(sweep.string(), dir / "out", 2);
+  REQUIRE(r.finished == 2);
+  const std::optional<Manifest> m = ReadManifest((dir / "out").string());
+  REQUIRE(m);
+  for (const PlannedCase& c : m->cases) {
+    const double s = c.params[0].second;
+    const double mass = 100, v = 6.096, g = 9.80665, k = 2e6 * s, fy = 4e4 * s;
+    const double d_max = (0.5 * mass * v * v + fy * fy / (2 * k)) / (fy - mass * g);
+    const std::optional<CaseResult> res = ReadCaseResult((dir / "out").string(), c.id);
+    REQUIRE(res);
+    INFO("scale " << s);
+    // Measured 6e-8 at both factors (dt = 1e-5 s over a 20-40 ms crush);
+    // 1e-6 fails for a factor applied to the deflections too (the yield
+    // point would move) or not at all (57.87 mm at both).
+    CHECK(res->Metric("springs.pad.max_crush", -1) == Approx(d_max).epsilon(1e-6));
+  }
+}
+
 }  // namespace
 }  // namespace openkrash

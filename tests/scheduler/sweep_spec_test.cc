@@ -29,7 +29,11 @@ const fs::path& Scratch() {
       "schema": "openkrash.model/1",
       "initial": {"velocity": [0, 0, 6.1]},
       "beams": [{"id": "frame_R", "section": {"A": 3e-4}},
-                {"id": "frame_L", "section": {"A": 4e-4, "E": 7.1e10}}]})";
+                {"id": "frame_L", "section": {"A": 4e-4, "E": 7.1e10}}],
+      "curves": {"subfloor": {"type": "load_deflection", "points": [[0, 0], [0.01, 8.6e4], [0.2, 6.6e4]]},
+                 "plateau": {"type": "crush_plateau", "k": 1e7, "F_plateau": 5e4, "d_dense": 0.2, "k_dense": 1e7},
+                 "kr_z": {"type": "kr", "points": [[0, 1], [0.1, 0.2]]},
+                 "both": {"type": "pair", "tension": "subfloor", "compression": "plateau"}}})";
     return d;
   }();
   return dir;
@@ -275,8 +279,46 @@ TEST_CASE("a pointer parameter must name a number in the model",
   CHECK_PROBLEM(Sweep(R"({"/beams/frame_L/section/A": {"values": [1e-4]},
                           "/beams/1/section/A": {"values": [2e-4]}})"),
                 "/parameters/~1beams~11~1section~1A", "same model value");
-  // A missing last key under an existing object is created, so it is fine.
+  // A missing last key under an existing object is created, so it is fine
+  // when the model format knows it (here a section's shear modulus)...
   CHECK_NOTHROW(Parse(Sweep(R"({"/beams/frame_L/section/G": {"values": [2e10, 3e10]}})")));
+  // ... and an error when it does not: a typo would make every case invalid.
+  CHECK_PROBLEM(Sweep(R"({"/beams/frame_L/section/Gx": {"values": [2e10, 3e10]}})"),
+                "/parameters/~1beams~1frame_L~1section~1Gx",
+                "the model has no value at /beams/1/section/Gx and model files know no such key (unknown key \"Gx\")");
+  CHECK_PROBLEM(Sweep(R"({"/initial/velocityy": {"values": [2, 3]}})"), "/parameters/~1initial~1velocityy",
+                "model files know no such key");
+}
+
+TEST_CASE("a scale: parameter names a number or a curve whose loads scale, with factors > 0", "[sweep_spec]") {
+  const SweepSpec s = Parse(Sweep(R"({"scale:/curves/subfloor": {"range": [0.6, 1.4], "steps": 5},
+                                      "scale:/curves/plateau": {"values": [0.5, 2]},
+                                      "scale:/beams/frame_R/section/A": {"values": [1, 2]}})"));
+  REQUIRE(s.parameters.size() == 3);
+  CHECK(s.parameters[0].target == ParameterTarget::kScale);
+  CHECK(s.parameters[0].pointer == "/curves/subfloor");
+  CHECK(s.parameters[0].values.size() == 5);
+  CHECK_PROBLEM(Sweep(R"({"scale:/curves/kr_z": {"values": [1, 2]}})"), "/parameters/scale:~1curves~1kr_z",
+                "stiffness factors, not loads");
+  CHECK_PROBLEM(Sweep(R"({"scale:/curves/both": {"values": [1, 2]}})"), "/parameters/scale:~1curves~1both",
+                "scale the tension and the compression curve instead");
+  CHECK_PROBLEM(Sweep(R"({"scale:/beams/frame_L": {"values": [1, 2]}})"), "/parameters/scale:~1beams~1frame_L",
+                "an object that is not a curve");
+  CHECK_PROBLEM(Sweep(R"({"scale:/curves/nope": {"values": [1, 2]}})"), "/parameters/scale:~1curves~1nope",
+                "not in the model");
+  // Nothing to scale at a key the model has not written, even a known one.
+  CHECK_PROBLEM(Sweep(R"({"scale:/beams/frame_L/section/G": {"values": [1, 2]}})"),
+                "/parameters/scale:~1beams~1frame_L~1section~1G", "nothing at /beams/1/section/G to scale");
+  CHECK_PROBLEM(Sweep(R"({"scale:/curves/subfloor": {"values": [1, 0]}})"),
+                "/parameters/scale:~1curves~1subfloor/values/1", "a scale factor must be > 0, got 0");
+  CHECK_PROBLEM(Sweep(R"({"scale:/curves/subfloor": {"range": [-1, 1], "steps": 3}})"),
+                "/parameters/scale:~1curves~1subfloor/range/0", "a scale factor must be > 0, got -1");
+  CHECK_PROBLEM(Sweep(R"({"scale:curves/subfloor": {"values": [1, 2]}})"), "/parameters/scale:curves~1subfloor",
+                "must be followed by a JSON Pointer");
+  // A plain pointer and a scale of the same value would fight over it.
+  CHECK_PROBLEM(Sweep(R"({"/beams/frame_R/section/A": {"values": [1e-4, 2e-4]},
+                          "scale:/beams/0/section/A": {"values": [1, 2]}})"),
+                "/parameters/scale:~1beams~10~1section~1A", "same model value");
 }
 
 TEST_CASE("bad values are reported where they are written", "[sweep_spec]") {
