@@ -4,6 +4,7 @@
 #include <malloc.h>
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 
@@ -12,6 +13,32 @@
 #include "scheduler/commands.h"
 #include "service/serve.h"
 
+namespace {
+
+// The exit statuses, as every command's help ends (README "Exit status").
+constexpr const char* kExitCodes =
+    "\nExit status:\n"
+    "  0    success\n"
+    "  1    internal error (a bug or an unreadable result file; the message says which)\n"
+    "  2    bad input: one line per problem, FILE:/json/pointer: what is wrong; nothing written\n"
+    "       (also: an output directory in use by another sweep, an output or memory estimate\n"
+    "       over the limits)\n"
+    "  3    a run diverged, or some sweep cases diverged, were invalid or failed (recorded)\n"
+    "  130  interrupted by SIGINT or SIGTERM (nothing partial is left; run again to finish)\n";
+
+std::string Footer(const char* examples) { return std::string("\nExamples:\n") + examples + kExitCodes; }
+
+std::string CommandLine(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) {
+    if (i) s += ' ';
+    s += argv[i];
+  }
+  return s;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace openkrash;
   // HDF5's deflate filter allocates and frees a chunk buffer per chunk;
@@ -19,43 +46,74 @@ int main(int argc, char** argv) {
   // every time, which made closing a 2000-dataset file take seconds.
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  // A write past a file-size limit (ulimit -f) fails with EFBIG, recorded
+  // as an I/O error, instead of killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"OpenKRASH: aircraft crash dynamics (KRASH hybrid method) and parallel sweeps"};
   app.set_version_flag("--version", std::string("openkrash ") + kVersion);
   app.require_subcommand(1);
+  app.footer(Footer("  openkrash check cases/section-drop.json\n"
+                    "  openkrash run cases/section-drop.json -o results/section-drop.h5\n"
+                    "  openkrash sweep cases/sweeps/example.json -o results/sweep -j 2\n"
+                    "  openkrash query results/sweep envelope --format csv\n"
+                    "`openkrash COMMAND --help` shows each command's options and examples.\n"));
 
   RunArgs run;
   auto* c_run = app.add_subcommand("run", "run one model: time histories and summary to HDF5");
   c_run->add_option("model", run.model, "model file (openkrash.model/1)")->required();
-  c_run->add_option("-o,--output", run.output, "result file")->default_val("run.h5");
+  c_run->add_option("-o,--output", run.output, "result file; its directory must exist and it must not be the model")
+      ->default_val("run.h5");
+  c_run->add_option("--max-output", run.max_output,
+                    "largest output to allow, e.g. 20G (default: half the free space of the file system)");
+  c_run->add_option("--max-memory", run.max_memory, "largest memory to allow (default: 80 % of the available)");
   c_run->add_flag("-q,--quiet", run.quiet, "print only the status line");
+  c_run->footer(Footer("  openkrash run cases/section-drop.json -o results/section-drop.h5\n"
+                       "  openkrash run big.json -o big.h5 --max-output 50G     # allow a larger file\n"));
 
   CheckArgs check;
   auto* c_check = app.add_subcommand("check", "validate a model, print its summary and stable dt");
   c_check->add_option("model", check.model, "model file")->required();
+  c_check->footer(Footer("  openkrash check cases/section-drop.json\n"));
 
   SweepArgs sweep;
   auto* c_sweep = app.add_subcommand("sweep", "run every case of a sweep (TBB pool, resumable)");
   c_sweep->add_option("sweep", sweep.sweep, "sweep file (openkrash.sweep/1)")->required();
-  c_sweep->add_option("-o,--output", sweep.output, "result directory")->required();
+  c_sweep->add_option("-o,--output", sweep.output, "result directory (one sweep in it at a time)")->required();
   c_sweep->add_option("-j,--jobs", sweep.jobs, "worker threads (default: all cores)");
   c_sweep->add_flag("--force", sweep.force, "reuse a directory made by a different sweep file");
-  c_sweep->add_option("--shard", sweep.shard, "run shard K/N of the cases (Slurm arrays)");
+  c_sweep->add_flag("--retry-failed", sweep.retry_failed,
+                    "run recorded invalid, failed and diverged cases again (out-of-memory and I/O failures "
+                    "are always retried)");
+  c_sweep->add_option("--shard", sweep.shard, "run shard K/N of the cases (0-based; Slurm arrays)");
+  c_sweep->add_option("--max-output", sweep.max_output,
+                      "largest output to allow, e.g. 2T (default: half the free space of the file system)");
+  c_sweep->add_option("--max-memory", sweep.max_memory, "largest memory to allow (default: 80 % of the available)");
   c_sweep->add_flag("--no-progress", sweep.no_progress, "no live progress bar");
+  c_sweep->footer(Footer("  openkrash sweep cases/sweeps/example.json -o results/sweep -j 2\n"
+                         "  openkrash sweep heli.json -o runs/heli --shard $SLURM_ARRAY_TASK_ID/16\n"
+                         "  openkrash sweep heli.json -o runs/heli --retry-failed  # after fixing the cause\n"
+                         "Interrupted or killed, the same command finishes the rest; editing the model makes\n"
+                         "every case run again (the old ones move to DIR/superseded/).\n"));
 
   EnvelopeArgs env;
   auto* c_env = app.add_subcommand("envelope", "rebuild results.h5 and envelopes from finished cases");
   c_env->add_option("dir", env.dir, "sweep result directory")->required();
+  c_env->footer(Footer("  openkrash envelope results/sweep\n"));
 
   QueryArgs query;
   auto* c_query = app.add_subcommand("query", "print cases, summaries, envelopes or channels");
   c_query->add_option("dir", query.dir, "sweep result directory")->required();
   c_query->add_option("what", query.what, "cases | envelope | case ID | summary | stack")->required();
   c_query->add_option("id", query.id, "case id (for `case`)");
-  c_query->add_option("--where", query.where, "filter, e.g. 'dri > 15 and status == 0'");
+  c_query->add_option("--where", query.where, "filter, e.g. 'status == \"finished\" and floor_g_max < 30'");
   c_query->add_option("--columns", query.columns, "columns to print")->delimiter(',');
   c_query->add_option("--channel", query.channel, "channel path inside a case, e.g. masses/floor/accelerometer");
   c_query->add_option("-o,--output", query.output, "stack: the HDF5 file to write");
   c_query->add_option("--format", query.format, "table | csv | json")->default_val("table");
+  c_query->footer(Footer("  openkrash query results/sweep summary\n"
+                         "  openkrash query results/sweep cases --columns id,vertical_velocity,floor_g_max\n"
+                         "  openkrash query results/sweep envelope --format csv\n"
+                         "  openkrash query results/sweep case ID --channel masses/block/accelerometer\n"));
 
   service::ServeArgs serve;
   auto* c_serve = app.add_subcommand("serve", "the sweep service: HTTP API, persistent queue, web page");
@@ -76,6 +134,7 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kExitBadInput;
   }
+  sweep.command = CommandLine(argc, argv);
   try {
     if (*c_run) return CommandRun(run);
     if (*c_check) return CommandCheck(check);

@@ -1,5 +1,6 @@
 #include "scheduler/case_pool.h"
 
+#include <functional>
 #include <mutex>
 #include <unordered_map>
 
@@ -19,6 +20,7 @@ struct CasePool::Impl {
   std::string dir;
   const std::atomic<bool>* cancel;
   CaseCallback observer;
+  CasePoolOptions options;
   ResultWriter writer;  // before the arena: outlives every task
   tbb::task_arena arena;
   tbb::task_group group;
@@ -33,17 +35,19 @@ struct CasePool::Impl {
   std::unordered_map<std::string, Entry> cases;
   std::vector<PlannedCase> order;
 
-  Impl(const SweepPlan& p, std::string d, int jobs, const std::atomic<bool>* c, CaseCallback obs)
-      : plan(p), dir(std::move(d)), cancel(c), observer(std::move(obs)), arena(ResolveJobs(jobs)) {}
+  Impl(const SweepPlan& p, std::string d, int jobs, const std::atomic<bool>* c, CaseCallback obs,
+       CasePoolOptions opt)
+      : plan(p), dir(std::move(d)), cancel(c), observer(std::move(obs)), options(opt), arena(ResolveJobs(jobs)) {}
 
-  // Runs (or reads back) one case, then hands its result to the observer
-  // and every callback waiting for it.
-  void Execute(const PlannedCase& pc) {
-    CaseResult r;
+  bool cancelled() const { return cancel && cancel->load(std::memory_order_relaxed); }
+
+  // The recorded result of a case, or a fresh run of it.
+  CaseResult RunOrRead(const PlannedCase& pc) {
     std::optional<CaseResult> disk;
+    const bool rerun = options.rerun && options.rerun->count(pc.id);
     try {
       // A stat first; only a case finished on disk costs a trip to the writer.
-      if (IsCaseFinished(dir, pc.id)) disk = writer.Call([&] { return ReadCaseResult(dir, pc.id); });
+      if (!rerun && IsCaseFinished(dir, pc.id)) disk = writer.Call([&] { return ReadCaseResult(dir, pc.id); });
     } catch (const std::exception& e) {
       // A committed file that does not read: report it, never overwrite it.
       disk.emplace();
@@ -52,11 +56,14 @@ struct CasePool::Impl {
       disk->message = std::string("cannot read the finished case: ") + e.what();
       disk->from_disk = true;
     }
-    if (disk) {
-      r = std::move(*disk);
-    } else {
-      r = RunCase(plan, pc.params, dir, cancel, &writer);
-    }
+    if (disk) return std::move(*disk);
+    return RunCase(plan, pc.params, dir, cancel, &writer);
+  }
+
+  // Runs (or reads back) one case, then hands its result to the observer
+  // and every callback waiting for it.
+  void Execute(const PlannedCase& pc) {
+    CaseResult r = RunOrRead(pc);
     if (observer) observer(r);
     std::vector<CaseCallback> callbacks;
     {
@@ -65,6 +72,7 @@ struct CasePool::Impl {
       e.done = true;
       e.result = r;
       callbacks.swap(e.waiting);
+      if (!options.remember_results) cases.erase(pc.id);
     }
     for (auto& cb : callbacks)
       if (cb) cb(r);
@@ -72,8 +80,8 @@ struct CasePool::Impl {
 };
 
 CasePool::CasePool(const SweepPlan& plan, std::string dir, int jobs, const std::atomic<bool>* cancel,
-                   CaseCallback observer)
-    : impl_(std::make_unique<Impl>(plan, std::move(dir), jobs, cancel, std::move(observer))) {}
+                   CaseCallback observer, CasePoolOptions options)
+    : impl_(std::make_unique<Impl>(plan, std::move(dir), jobs, cancel, std::move(observer), options)) {}
 
 CasePool::~CasePool() {
   try {
@@ -84,7 +92,7 @@ CasePool::~CasePool() {
 
 void CasePool::Submit(const CaseParams& params, CaseCallback on_done) {
   Impl& I = *impl_;
-  PlannedCase pc = MakePlannedCase(params);
+  PlannedCase pc = I.plan.Make(params);
   std::unique_lock<std::mutex> lock(I.mu);
   auto [it, inserted] = I.cases.try_emplace(pc.id);
   Impl::Entry& e = it->second;
@@ -103,6 +111,28 @@ void CasePool::Submit(const CaseParams& params, CaseCallback on_done) {
   I.order.push_back(pc);
   lock.unlock();
   I.arena.execute([&] { I.group.run([&I, pc = std::move(pc)] { I.Execute(pc); }); });
+}
+
+void CasePool::RunIndexed(size_t count, const std::function<std::optional<CaseParams>(size_t)>& case_at) {
+  Impl& I = *impl_;
+  std::atomic<size_t> next{0};
+  // One taker per thread: each takes the next index when its case is done.
+  auto taker = [&] {
+    while (!I.cancelled()) {
+      const size_t i = next.fetch_add(1);
+      if (i >= count) return;
+      std::optional<CaseParams> params = case_at(i);
+      if (!params) continue;
+      const CaseResult r = I.RunOrRead(I.plan.Make(std::move(*params)));
+      if (I.observer) I.observer(r);
+    }
+  };
+  I.arena.execute([&] {
+    tbb::task_group takers;
+    for (int t = 0; t < I.arena.max_concurrency(); ++t) takers.run(taker);
+    takers.wait();
+  });
+  I.writer.Drain();  // every handed-over file committed (or its failure recorded)
 }
 
 void CasePool::Wait() {

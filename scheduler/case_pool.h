@@ -13,8 +13,14 @@
 //
 // A case is run at most once per pool: submitting an id that is already
 // finished on disk reads its result back (CaseResult::from_disk) instead of
-// running it; submitting an id that is pending or done in this pool runs
-// nothing new and hands the same result to the new callback.
+// running it, unless the id is in `rerun` (a recorded failure to retry);
+// with remember_results, submitting an id that is pending or done in this
+// pool runs nothing new and hands the same result to the new callback.
+//
+// RunIndexed is the path of a whole design: the pool's threads take the
+// cases one at a time by index, so nothing is queued ahead of them (a
+// 1e7-case design holds only its running cases) and a cancel stops the
+// taking at once.
 //
 // Callbacks run on a pool thread, one at a time per case but concurrently
 // across cases: they must guard what they share. An exception thrown by a
@@ -28,7 +34,9 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "scheduler/result_writer.h"
@@ -38,19 +46,32 @@ namespace openkrash {
 
 using CaseCallback = std::function<void(const CaseResult&)>;
 
+struct CasePoolOptions {
+  // Keep every result to hand to later submissions of the same id (the
+  // bisection search); off, a pool holds nothing per finished case.
+  bool remember_results = true;
+  // Ids recorded on disk that are run again instead of read back.
+  const std::unordered_set<std::string>* rerun = nullptr;
+};
+
 class CasePool {
  public:
   // `plan` must outlive the pool. jobs <= 0: all cores.
   // `observer` (may be empty) sees every result before the case's callback:
   // progress and counting.
   CasePool(const SweepPlan& plan, std::string dir, int jobs, const std::atomic<bool>* cancel,
-           CaseCallback observer = {});
+           CaseCallback observer = {}, CasePoolOptions options = {});
   ~CasePool();  // waits for the cases still running (exceptions swallowed)
   CasePool(const CasePool&) = delete;
   CasePool& operator=(const CasePool&) = delete;
 
   void Submit(const CaseParams& params, CaseCallback on_done = {});
   void Wait();
+  // Runs case_at(i) for i in [0, count) on the pool's threads, in about
+  // index order, skipping indices for which it gives nullopt; returns when
+  // all are done or, after a cancel, when the running ones have stopped.
+  // case_at is called from several threads at once.
+  void RunIndexed(size_t count, const std::function<std::optional<CaseParams>(size_t)>& case_at);
 
   int concurrency() const;
   ResultWriter& writer();

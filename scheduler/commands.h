@@ -2,6 +2,7 @@
 // The sub-commands of `openkrash`, as library functions returning an exit
 // status: 0 success, 1 internal error, 2 bad input (kExitBadInput), 3 a run
 // or some cases diverged. Input errors are thrown as InputError.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,7 @@ namespace openkrash {
 
 struct RunArgs {
   std::string model, output = "run.h5";
+  std::string max_output, max_memory;  // sizes ("20G"); "" = the default limits
   bool quiet = false;
 };
 struct CheckArgs {
@@ -16,8 +18,10 @@ struct CheckArgs {
 };
 struct SweepArgs {
   std::string sweep, output, shard;
+  std::string max_output, max_memory;  // sizes ("20G"); "" = the default limits
+  std::string command;                 // the command line, for DIR/.lock
   int jobs = 0;
-  bool force = false, no_progress = false;
+  bool force = false, retry_failed = false, no_progress = false;
 };
 struct EnvelopeArgs {
   std::string dir;
@@ -28,6 +32,10 @@ struct QueryArgs {
 };
 
 inline constexpr int kExitDiverged = 3;
+
+// "--max-output" and its text -> bytes; nullopt for ""; InputError (exit 2)
+// for a text that is not a size.
+std::optional<double> ParseSizeOption(const std::string& option, const std::string& text);
 
 int CommandRun(const RunArgs& args);
 int CommandCheck(const CheckArgs& args);

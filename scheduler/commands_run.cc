@@ -1,13 +1,17 @@
 // `openkrash run` and `openkrash check`.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
+#include "engine/diagnostics.h"
 #include "engine/energy.h"
 #include "engine/simulation.h"
 #include "scheduler/commands.h"
 #include "scheduler/model_loader.h"
+#include "scheduler/resource_guard.h"
 #include "scheduler/run_writer.h"
+#include "scheduler/stop_signals.h"
 
 namespace openkrash {
 namespace {
@@ -41,15 +45,78 @@ int CommandCheck(const CheckArgs& a) {
   return 0;
 }
 
+namespace {
+
+// Forwards to the run writer, but an interrupted run commits nothing: the
+// writer's destructor then removes its temporary (README "Exit status").
+class CommitUnlessInterrupted : public OutputSink {
+ public:
+  explicit CommitUnlessInterrupted(H5RunWriter* inner) : inner_(inner) {}
+  void Begin(const Model& m, const std::vector<ChannelInfo>& channels) override { inner_->Begin(m, channels); }
+  void Write(const double* row) override { inner_->Write(row); }
+  void WriteArray(const std::string& path, const std::vector<double>& data, int width, const std::string& units,
+                  const std::string& description) override {
+    inner_->WriteArray(path, data, width, units, description);
+  }
+  void End(const Model& m, const RunSummary& s) override {
+    if (s.status != RunStatus::kInterrupted) inner_->End(m, s);
+  }
+
+ private:
+  H5RunWriter* inner_;
+};
+
+// The output file must be a new name in an existing directory, and never the
+// model it is computed from.
+void CheckOutputPath(const std::string& model, const std::string& output) {
+  namespace fs = std::filesystem;
+  Diagnostics d;
+  const fs::path out(output);
+  const fs::path parent = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  std::error_code ec;
+  if (output.empty()) {
+    d.Error("", "-o needs a file name");
+  } else if (!fs::is_directory(parent, ec)) {
+    d.Error("", "the directory \"" + parent.string() + "\" does not exist (create it first)");
+  } else if (fs::is_directory(out, ec)) {
+    d.Error("", "is a directory: give a file name, e.g. " + (out / "run.h5").string());
+  } else if (fs::exists(out, ec) && fs::equivalent(out, fs::path(model), ec)) {
+    d.Error("", "is the model file itself: the run would overwrite its own input; give another -o");
+  }
+  if (!d.empty()) throw InputError(output, d);
+}
+
+}  // namespace
+
 int CommandRun(const RunArgs& a) {
+  CheckOutputPath(a.model, a.output);
+  StopSignals signals;
   const Model m = LoadModelFile(a.model);
   PrintWarnings(m);
+  ResourceLimits limits;
+  limits.max_output = ParseSizeOption("--max-output", a.max_output);
+  limits.max_memory = ParseSizeOption("--max-memory", a.max_memory);
+  const RunEstimate e = EstimateRun(m, /*time_histories=*/true);
+  const Budget budget = MeasureBudget(a.output, limits);
+  if (!a.quiet) {
+    std::fprintf(stderr, "%s: estimate: up to %s to %s (%.0f rows x %d values), up to %s of memory\n",
+                 a.model.c_str(), FormatBytes(e.file_bytes).c_str(), a.output.c_str(), e.rows, e.row_width,
+                 FormatBytes(e.memory_bytes).c_str());
+  }
+  CheckBudget(a.model, "the run", e.file_bytes, e.memory_bytes, budget);
+
   RunWriterOptions opt;
   opt.model_file = a.model;
   opt.float64 = m.output_float64;
   if (!m.output_compression.empty()) ParseCodec(m.output_compression.c_str(), &opt.codec);
   H5RunWriter writer(a.output, opt);
-  const RunSummary s = RunSimulation(m, &writer);
+  CommitUnlessInterrupted sink(&writer);
+  const RunSummary s = RunSimulation(m, &sink, StopSignals::flag());
+  if (s.status == RunStatus::kInterrupted) {
+    std::fprintf(stderr, "%s: interrupted at t = %.6g s: nothing written to %s\n", a.model.c_str(), s.t_reached,
+                 a.output.c_str());
+    return kExitInterrupted;
+  }
   std::printf("%s: %s at t = %.6g s after %lld steps -> %s\n", a.model.c_str(), StatusName(s.status),
               s.t_reached, static_cast<long long>(s.steps), a.output.c_str());
   if (!s.message.empty()) std::fprintf(stderr, "%s: %s\n", a.model.c_str(), s.message.c_str());

@@ -1,59 +1,47 @@
-// `openkrash sweep SWEEP -o DIR [-j N] [--force] [--shard K/N] [--no-progress]`.
+// `openkrash sweep SWEEP -o DIR [-j N] [--force] [--retry-failed] [--shard K/N]
+// [--max-output SIZE] [--max-memory SIZE] [--no-progress]`.
 // Exit status: 0 every case finished, 3 some diverged/invalid/threw (recorded,
-// see DIR/cases/*.fail.json and the run files' status), 2 bad input, 130
-// interrupted (SIGINT/SIGTERM: running cases stop and leave nothing; the same
-// command again finishes the rest). A second SIGINT kills at once, which is
-// also safe.
-#include <csignal>
+// see DIR/cases/*.fail.json and the run files' status), 2 bad input (also: DIR
+// in use by another sweep, an estimate over the limits), 130 interrupted
+// (SIGINT/SIGTERM: running cases stop and leave nothing; the same command
+// again finishes the rest). A second SIGINT kills at once, which is also safe.
 #include <cstdio>
 
 #include <spdlog/spdlog.h>
 
 #include "scheduler/case_pool.h"
 #include "scheduler/commands.h"
+#include "scheduler/stop_signals.h"
 #include "scheduler/sweep_runner.h"
 
 namespace openkrash {
-namespace {
 
-std::atomic<bool> g_cancel{false};
-
-extern "C" void OnStopSignal(int) { g_cancel.store(true); }
-
-// Installs the stop handlers for the lifetime of the command.
-class StopSignals {
- public:
-  StopSignals() {
-    struct sigaction sa = {};
-    sa.sa_handler = OnStopSignal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESETHAND;  // the second signal takes the default action
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
+std::optional<double> ParseSizeOption(const std::string& option, const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  const std::optional<double> v = ParseByteSize(text);
+  if (!v) {
+    Diagnostics d;
+    d.Error("", "must be a size such as 500M, 20G or 2T, got \"" + text + "\"");
+    throw InputError(option, d);
   }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-
- private:
-  struct sigaction old_int_, old_term_;
-};
-
-}  // namespace
+  return v;
+}
 
 int CommandSweep(const SweepArgs& a) {
   SweepOptions opt;
   opt.dir = a.output;
   opt.jobs = a.jobs;
   opt.force = a.force;
+  opt.retry_failed = a.retry_failed;
   opt.progress = !a.no_progress;
   opt.shard = ParseShard(a.shard);
-  opt.cancel = &g_cancel;
+  opt.limits.max_output = ParseSizeOption("--max-output", a.max_output);
+  opt.limits.max_memory = ParseSizeOption("--max-memory", a.max_memory);
+  opt.command = a.command;
+  StopSignals signals;
+  opt.cancel = StopSignals::flag();
   const SweepSpec spec = LoadSweepFile(a.sweep);
 
-  g_cancel.store(false);
-  StopSignals signals;
   spdlog::info("sweep: {} -> {} ({} threads{})", a.sweep, a.output, ResolveJobs(a.jobs),
                a.shard.empty() ? "" : ", shard " + a.shard);
   const SweepReport r = RunSweep(spec, opt);
@@ -66,9 +54,12 @@ int CommandSweep(const SweepArgs& a) {
               a.sweep.c_str(), static_cast<unsigned long long>(r.total), static_cast<unsigned long long>(r.finished),
               static_cast<unsigned long long>(r.failed()), static_cast<unsigned long long>(r.diverged),
               static_cast<unsigned long long>(r.invalid), static_cast<unsigned long long>(r.errors));
-  std::printf("; %llu were already done; %.3g s -> %s\n", static_cast<unsigned long long>(r.skipped), r.seconds,
-              a.output.c_str());
-  if (r.ExitStatus() == 130) {
+  std::printf("; %llu were already done", static_cast<unsigned long long>(r.skipped));
+  if (r.retried) std::printf(", %llu failed before and ran again", static_cast<unsigned long long>(r.retried));
+  if (r.superseded)
+    std::printf(", %llu out of date (moved to DIR/superseded/)", static_cast<unsigned long long>(r.superseded));
+  std::printf("; %.3g s -> %s\n", r.seconds, a.output.c_str());
+  if (r.ExitStatus() == kExitInterrupted) {
     std::fprintf(stderr, "%s: interrupted: %llu case(s) remain; run the same command again to finish them\n",
                  a.sweep.c_str(), static_cast<unsigned long long>(r.remaining));
   }

@@ -41,94 +41,89 @@ size_t SampleCount(const SweepSpec& spec) {
   return spec.samples > 0 ? static_cast<size_t>(spec.samples) : 0;
 }
 
-std::vector<CaseParams> FullFactorial(const std::vector<const Parameter*>& ps) {
-  std::vector<CaseParams> cases;
-  if (ps.empty()) return {CaseParams{}};
-  for (const Parameter* p : ps) {
-    if (p->values.empty()) return cases;
-  }
+// A table of `n` rows over the parameters `ps`, values zero.
+CaseTable EmptyTable(const std::vector<const Parameter*>& ps, size_t n) {
+  CaseTable t;
+  for (const Parameter* p : ps) t.names.push_back(p->name);
+  t.count = n;
+  t.values.assign(n * ps.size(), 0.0);
+  return t;
+}
+
+CaseTable FullFactorial(const std::vector<const Parameter*>& ps) {
+  uint64_t n = 1;
+  for (const Parameter* p : ps) n = SaturatingMul(n, p->values.size());
+  CaseTable t = EmptyTable(ps, static_cast<size_t>(n));
+  if (n == 0) return t;
   // Odometer: the last parameter turns fastest.
   std::vector<size_t> digit(ps.size(), 0);
-  while (true) {
-    CaseParams c;
-    c.reserve(ps.size());
-    for (size_t k = 0; k < ps.size(); ++k) {
-      c.emplace_back(ps[k]->name, ps[k]->values[digit[k]]);
-    }
-    cases.push_back(std::move(c));
-    size_t k = ps.size();
+  const size_t k_count = ps.size();
+  for (size_t i = 0; i < t.count; ++i) {
+    for (size_t k = 0; k < k_count; ++k) t.values[i * k_count + k] = ps[k]->values[digit[k]];
+    size_t k = k_count;
     while (k > 0) {
       --k;
       if (++digit[k] < ps[k]->values.size()) break;
       digit[k] = 0;
-      if (k == 0) return cases;
     }
   }
+  return t;
 }
 
-std::vector<CaseParams> ListDesign(const std::vector<const Parameter*>& ps) {
-  std::vector<CaseParams> cases;
-  if (ps.empty()) return {CaseParams{}};
-  size_t n = ps[0]->values.size();
+CaseTable ListDesign(const std::vector<const Parameter*>& ps) {
+  size_t n = ps.empty() ? 1 : ps[0]->values.size();
   for (const Parameter* p : ps) n = std::min(n, p->values.size());
-  for (size_t i = 0; i < n; ++i) {
-    CaseParams c;
-    for (const Parameter* p : ps) c.emplace_back(p->name, p->values[i]);
-    cases.push_back(std::move(c));
-  }
-  return cases;
+  CaseTable t = EmptyTable(ps, n);
+  for (size_t i = 0; i < n; ++i)
+    for (size_t k = 0; k < ps.size(); ++k) t.values[i * ps.size() + k] = ps[k]->values[i];
+  return t;
 }
 
-std::vector<CaseParams> Centered(const std::vector<const Parameter*>& ps) {
-  CaseParams base;
-  for (const Parameter* p : ps) base.emplace_back(p->name, BaseValue(*p));
-  std::vector<CaseParams> cases = {base};
+CaseTable Centered(const std::vector<const Parameter*>& ps) {
+  std::vector<double> base;
+  for (const Parameter* p : ps) base.push_back(BaseValue(*p));
+  std::vector<std::vector<double>> rows = {base};
   for (size_t k = 0; k < ps.size(); ++k) {
     for (double v : ps[k]->values) {
-      if (v == base[k].second) continue;
-      CaseParams c = base;
-      c[k].second = v;
-      cases.push_back(std::move(c));
+      if (v == base[k]) continue;
+      rows.push_back(base);
+      rows.back()[k] = v;
     }
   }
-  return cases;
+  CaseTable t = EmptyTable(ps, rows.size());
+  for (size_t i = 0; i < rows.size(); ++i)
+    std::copy(rows[i].begin(), rows[i].end(), t.values.begin() + static_cast<ptrdiff_t>(i * ps.size()));
+  return t;
 }
 
-std::vector<CaseParams> LatinHypercube(const std::vector<const Parameter*>& ps,
-                                       size_t n, uint64_t seed) {
-  std::vector<CaseParams> cases(n);
-  if (n == 0) return cases;
+CaseTable LatinHypercube(const std::vector<const Parameter*>& ps, size_t n, uint64_t seed) {
+  CaseTable t = EmptyTable(ps, n);
+  if (n == 0) return t;
   Xoshiro256StarStar rng(seed);
   const double dn = static_cast<double>(n);
-  for (const Parameter* p : ps) {
-    std::vector<uint32_t> stratum =
-        RandomPermutation(static_cast<uint32_t>(n), &rng);
+  for (size_t k = 0; k < ps.size(); ++k) {
+    const std::vector<uint32_t> stratum = RandomPermutation(static_cast<uint32_t>(n), &rng);
     for (size_t i = 0; i < n; ++i) {
-      const double k = stratum[i];
-      double u = (k + rng.NextOpen01()) / dn;
-      // k + U can round up to k + 1; keep the point inside its stratum.
-      const double top = std::nextafter((k + 1.0) / dn, 0.0);
+      const double s = stratum[i];
+      double u = (s + rng.NextOpen01()) / dn;
+      // s + U can round up to s + 1; keep the point inside its stratum.
+      const double top = std::nextafter((s + 1.0) / dn, 0.0);
       if (u > top) u = top;
-      cases[i].emplace_back(p->name, ValueAtUnitPoint(*p, u));
+      t.values[i * ps.size() + k] = ValueAtUnitPoint(*ps[k], u);
     }
   }
-  return cases;
+  return t;
 }
 
-std::vector<CaseParams> MonteCarlo(const std::vector<const Parameter*>& ps,
-                                   size_t n, uint64_t seed) {
-  std::vector<CaseParams> cases(n);
+CaseTable MonteCarlo(const std::vector<const Parameter*>& ps, size_t n, uint64_t seed) {
+  CaseTable t = EmptyTable(ps, n);
   Xoshiro256StarStar rng(seed);
-  for (size_t i = 0; i < n; ++i) {
-    for (const Parameter* p : ps) {
-      cases[i].emplace_back(p->name, ValueAtUnitPoint(*p, rng.NextOpen01()));
-    }
-  }
-  return cases;
+  for (size_t i = 0; i < n; ++i)
+    for (size_t k = 0; k < ps.size(); ++k) t.values[i * ps.size() + k] = ValueAtUnitPoint(*ps[k], rng.NextOpen01());
+  return t;
 }
 
-std::vector<CaseParams> Generate(const SweepSpec& spec,
-                                 const std::vector<const Parameter*>& ps) {
+CaseTable Generate(const SweepSpec& spec, const std::vector<const Parameter*>& ps) {
   switch (spec.design) {
     case Design::kFullFactorial: return FullFactorial(ps);
     case Design::kList: return ListDesign(ps);
@@ -141,6 +136,13 @@ std::vector<CaseParams> Generate(const SweepSpec& spec,
   return {};
 }
 
+std::vector<CaseParams> Rows(const CaseTable& t) {
+  std::vector<CaseParams> rows;
+  rows.reserve(t.count);
+  for (size_t i = 0; i < t.count; ++i) rows.push_back(t.Row(i));
+  return rows;
+}
+
 // Horner evaluation of c[0] + c[1] x + ... + c[7] x^7.
 double Poly7(const double (&c)[8], double x) {
   double v = c[7];
@@ -150,7 +152,20 @@ double Poly7(const double (&c)[8], double x) {
 
 }  // namespace
 
-std::vector<CaseParams> GenerateCases(const SweepSpec& spec) {
+CaseParams CaseTable::Row(size_t i) const {
+  CaseParams c;
+  c.reserve(names.size());
+  for (size_t k = 0; k < names.size(); ++k) c.emplace_back(names[k], values[i * names.size() + k]);
+  return c;
+}
+
+size_t CaseTable::Bytes() const {
+  size_t n = values.capacity() * sizeof(double);
+  for (const std::string& s : names) n += sizeof(std::string) + s.capacity();
+  return n;
+}
+
+CaseTable GenerateCaseTable(const SweepSpec& spec) {
   if (spec.IsBisection()) {
     throw std::logic_error(
         "GenerateCases: the envelope searches \"" + spec.envelope->search +
@@ -159,8 +174,14 @@ std::vector<CaseParams> GenerateCases(const SweepSpec& spec) {
   return Generate(spec, CaseParameters(spec, /*over_only=*/false));
 }
 
-std::vector<CaseParams> GenerateOverCombinations(const SweepSpec& spec) {
+CaseTable GenerateOverCombinationTable(const SweepSpec& spec) {
   return Generate(spec, CaseParameters(spec, /*over_only=*/true));
+}
+
+std::vector<CaseParams> GenerateCases(const SweepSpec& spec) { return Rows(GenerateCaseTable(spec)); }
+
+std::vector<CaseParams> GenerateOverCombinations(const SweepSpec& spec) {
+  return Rows(GenerateOverCombinationTable(spec));
 }
 
 CaseParams AddSearchValue(const SweepSpec& spec, const CaseParams& over_case,

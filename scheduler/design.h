@@ -41,6 +41,7 @@
 // parameters, and the bisection driver adds search values with
 // AddSearchValue.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "scheduler/case_id.h"
@@ -48,12 +49,29 @@
 
 namespace openkrash {
 
+// The cases of a design as a table: the parameter names once, then one row
+// of values per case. 8 bytes a value: a 1e7-case design of three
+// parameters is 240 MB, where a list of CaseParams (names repeated in every
+// case) took some 500 bytes a case.
+struct CaseTable {
+  std::vector<std::string> names;  // file order
+  std::vector<double> values;      // count x names.size(), row by row
+  size_t count = 0;                // rows (a design of no parameter has one)
+  CaseParams Row(size_t i) const;
+  // Memory the table holds, bytes.
+  size_t Bytes() const;
+};
+
 // All cases of the sweep. Throws std::logic_error for a bisection envelope
-// (use GenerateOverCombinations).
-std::vector<CaseParams> GenerateCases(const SweepSpec& spec);
+// (use GenerateOverCombinationTable).
+CaseTable GenerateCaseTable(const SweepSpec& spec);
 
 // The cases over every parameter except the envelope's search parameter, by
-// the sweep's design. Without an envelope: the same as GenerateCases.
+// the sweep's design. Without an envelope: the same as GenerateCaseTable.
+CaseTable GenerateOverCombinationTable(const SweepSpec& spec);
+
+// The same as lists of cases, for small designs and tests.
+std::vector<CaseParams> GenerateCases(const SweepSpec& spec);
 std::vector<CaseParams> GenerateOverCombinations(const SweepSpec& spec);
 
 // `over_case` with the search parameter set to `value`, placed at its file

@@ -2,11 +2,18 @@
 
 #include "openkrash/version.h"
 #include "scheduler/atomic_file.h"
+#include "scheduler/design.h"
 #include "scheduler/jsonc.h"
 
 namespace openkrash {
 
 using nlohmann::json;
+
+namespace {
+
+const char* SchemeName(CaseIdScheme s) { return s == CaseIdScheme::kHash ? "hash" : "label-hash"; }
+
+}  // namespace
 
 int Manifest::Find(const std::string& id) const {
   for (size_t i = 0; i < cases.size(); ++i)
@@ -14,7 +21,7 @@ int Manifest::Find(const std::string& id) const {
   return -1;
 }
 
-std::string RecipeHash(const SweepPlan& plan) {
+std::string LegacyRecipeHash(const SweepPlan& plan) {
   json outputs = {{"time_histories", plan.time_histories}};
   if (plan.output_dt) outputs["output_dt"] = *plan.output_dt;
   // Only when given, so that the recipes of sweeps without them keep their hash.
@@ -26,17 +33,22 @@ std::string RecipeHash(const SweepPlan& plan) {
 Manifest MakeManifest(const SweepSpec& spec, const SweepPlan& plan, const std::vector<PlannedCase>& extra) {
   Manifest m;
   m.sweep_file = spec.file;
-  m.sweep_hash = spec.text_hash;
+  m.sweep_hash = spec.doc_hash;
   m.program = std::string("openkrash ") + kVersion;
   m.model_file = plan.model_path;
   m.model_hash = plan.model_hash;
   m.recipe_hash = RecipeHash(plan);
+  m.case_ids = plan.id_scheme;
   m.sweep = spec.raw;
+  m.sweep_text = spec.ordered_text;
   for (const Parameter& p : spec.parameters) m.parameter_names.push_back(p.name);
   m.bisection = plan.bisection;
-  m.cases = plan.cases;
+  m.case_count = plan.case_count();
+  m.cases_listed = plan.bisection || plan.case_count() <= kMaxListedCases;
+  if (m.cases_listed) m.cases = plan.ListCases();
   for (const PlannedCase& c : extra)
     if (m.Find(c.id) < 0) m.cases.push_back(c);
+  if (m.cases_listed) m.case_count = m.cases.size();
   return m;
 }
 
@@ -47,15 +59,19 @@ json ManifestToJson(const Manifest& m) {
     for (const auto& [name, v] : c.params) params[name] = v;
     cases.push_back({{"id", c.id}, {"label", c.label}, {"parameters", std::move(params)}});
   }
-  return {{"schema", m.schema},           {"sweep_file", m.sweep_file},
-          {"sweep_hash", m.sweep_hash},   {"program", m.program},
-          {"model_file", m.model_file},   {"model_hash", m.model_hash},
-          {"recipe_hash", m.recipe_hash}, {"sweep", m.sweep},
-          {"parameter_names", m.parameter_names}, {"bisection", m.bisection},
-          {"cases", std::move(cases)}};
+  json doc = {{"schema", m.schema},           {"identity", m.identity},
+              {"sweep_file", m.sweep_file},   {"sweep_hash", m.sweep_hash},
+              {"program", m.program},         {"model_file", m.model_file},
+              {"model_hash", m.model_hash},   {"recipe_hash", m.recipe_hash},
+              {"case_ids", SchemeName(m.case_ids)},
+              {"sweep", m.sweep},             {"sweep_text", m.sweep_text},
+              {"parameter_names", m.parameter_names}, {"bisection", m.bisection},
+              {"case_count", m.case_count},   {"cases_listed", m.cases_listed}};
+  if (m.cases_listed) doc["cases"] = std::move(cases);
+  return doc;
 }
 
-Manifest ManifestFromJson(const json& doc, const std::string& file) {
+Manifest ManifestFromJson(const json& doc, const std::string& file, bool generate) {
   Diagnostics d;
   Manifest m;
   auto str = [&](const char* key, std::string* out) {
@@ -70,6 +86,12 @@ Manifest ManifestFromJson(const json& doc, const std::string& file) {
   str("schema", &m.schema);
   if (d.empty() && m.schema != kManifestSchema)
     d.Error("/schema", std::string("must be \"") + kManifestSchema + "\", got \"" + m.schema + "\"");
+  // A manifest without "identity" was written before identity 2.
+  m.identity = 1;
+  if (auto it = doc.find("identity"); it != doc.end() && it->is_number_integer()) m.identity = it->get<int>();
+  m.case_ids = m.identity >= 2 ? CaseIdScheme::kLabelHash : CaseIdScheme::kHash;
+  if (auto it = doc.find("case_ids"); it != doc.end() && it->is_string())
+    m.case_ids = *it == "hash" ? CaseIdScheme::kHash : CaseIdScheme::kLabelHash;
   str("sweep_file", &m.sweep_file);
   str("sweep_hash", &m.sweep_hash);
   str("program", &m.program);
@@ -77,7 +99,11 @@ Manifest ManifestFromJson(const json& doc, const std::string& file) {
   str("model_hash", &m.model_hash);
   str("recipe_hash", &m.recipe_hash);
   if (auto it = doc.find("sweep"); it != doc.end()) m.sweep = *it;
+  if (auto it = doc.find("sweep_text"); it != doc.end() && it->is_string()) m.sweep_text = it->get<std::string>();
   if (auto it = doc.find("bisection"); it != doc.end() && it->is_boolean()) m.bisection = it->get<bool>();
+  if (auto it = doc.find("cases_listed"); it != doc.end() && it->is_boolean()) m.cases_listed = it->get<bool>();
+  if (auto it = doc.find("case_count"); it != doc.end() && it->is_number_unsigned())
+    m.case_count = it->get<uint64_t>();
   auto names = doc.find("parameter_names");
   if (names == doc.end() || !names->is_array()) {
     d.Error("/parameter_names", "must be an array of strings");
@@ -86,7 +112,9 @@ Manifest ManifestFromJson(const json& doc, const std::string& file) {
       if (n.is_string()) m.parameter_names.push_back(n.get<std::string>());
   }
   auto cases = doc.find("cases");
-  if (cases == doc.end() || !cases->is_array()) {
+  if (!m.cases_listed) {
+    if (m.sweep_text.empty()) d.Error("/sweep_text", "must hold the sweep when the cases are not listed");
+  } else if (cases == doc.end() || !cases->is_array()) {
     d.Error("/cases", "must be an array");
   } else {
     for (size_t i = 0; i < cases->size(); ++i) {
@@ -105,21 +133,36 @@ Manifest ManifestFromJson(const json& doc, const std::string& file) {
         if (auto v = params.find(n); v != params.end() && v->is_number()) pc.params.emplace_back(n, v->get<double>());
       m.cases.push_back(std::move(pc));
     }
+    m.case_count = m.cases.size();
   }
   if (!d.empty()) throw InputError(file, d);
+  if (!m.cases_listed && generate) {
+    // The design again, from the sweep as the directory recorded it.
+    const SweepSpec spec = ParseSweep(m.sweep_text, file + ":/sweep_text", "", /*check_model=*/false);
+    const CaseTable table = GenerateCaseTable(spec);
+    m.cases.reserve(table.count);
+    for (size_t i = 0; i < table.count; ++i) {
+      CaseParams params = table.Row(i);
+      PlannedCase pc;
+      pc.id = CaseId(params, m.case_ids);
+      pc.label = CaseLabel(params);
+      pc.params = std::move(params);
+      m.cases.push_back(std::move(pc));
+    }
+  }
   return m;
 }
 
 std::string ManifestPath(const std::string& dir) { return dir + "/manifest.json"; }
 
-std::optional<Manifest> ReadManifest(const std::string& dir) {
+std::optional<Manifest> ReadManifest(const std::string& dir, bool generate) {
   const std::string path = ManifestPath(dir);
   if (FILE* f = std::fopen(path.c_str(), "rb")) {
     std::fclose(f);
   } else {
     return std::nullopt;
   }
-  return ManifestFromJson(ReadJsoncFile(path), path);
+  return ManifestFromJson(ReadJsoncFile(path), path, generate);
 }
 
 bool WriteManifest(const std::string& dir, const Manifest& m) {

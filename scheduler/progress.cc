@@ -43,6 +43,13 @@ void Progress::CaseDone(bool failed) {
   Report(false);
 }
 
+void Progress::CaseSkipped() {
+  std::lock_guard<std::mutex> lock(mu_);
+  ++done_;
+  ++skipped_;
+  Report(false);
+}
+
 void Progress::Finish() {
   std::lock_guard<std::mutex> lock(mu_);
   if (finished_) return;

@@ -23,6 +23,8 @@ class Progress {
   // Grows the total (bisection adds cases as it goes).
   void AddTotal(uint64_t n);
   void CaseDone(bool failed);
+  // A case an earlier run finished: done, but not in the rate.
+  void CaseSkipped();
   // Final redraw / line; idempotent.
   void Finish();
 

@@ -85,7 +85,8 @@ bool RunBisectionSweep(const SweepSpec& spec, const SweepPlan& plan, CasePool& p
     spdlog::warn("sweep: bisection without criteria: every finished case passes, the search ends at the top");
 
   std::vector<std::shared_ptr<Combination>> combos;
-  for (const PlannedCase& pc : plan.cases) combos.push_back(std::make_shared<Combination>(pc.params, lo, hi, tol));
+  for (size_t i = 0; i < plan.case_count(); ++i)
+    combos.push_back(std::make_shared<Combination>(plan.cases.Row(i), lo, hi, tol));
   spdlog::info("sweep: bisection of {} over [{}, {}] to {}: {} combination(s), at most {} cases each",
                search->name, lo, hi, tol, combos.size(), BisectionSearch::MaxRuns(lo, hi, tol));
   for (const auto& c : combos)

@@ -2,17 +2,25 @@
 
 #include <sys/stat.h>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <ios>
 #include <mutex>
+#include <new>
+#include <system_error>
 
 #include <spdlog/spdlog.h>
 
 #include "engine/simulation.h"
 #include "openkrash/version.h"
 #include "scheduler/atomic_file.h"
+#include "scheduler/bisection.h"
 #include "scheduler/case_pool.h"
 #include "scheduler/design.h"
+#include "scheduler/dir_lock.h"
 #include "scheduler/h5file.h"
 #include "scheduler/impact_conditions.h"
 #include "scheduler/jsonc.h"
@@ -22,6 +30,7 @@
 #include "scheduler/result_writer.h"
 #include "scheduler/run_file_reader.h"
 #include "scheduler/run_writer.h"
+#include "scheduler/sweep_check.h"
 
 namespace openkrash {
 namespace {
@@ -81,16 +90,27 @@ class TimedSink : public OutputSink {
   double seconds_ = 0;
 };
 
-// DIR/cases/<id>.fail.json for a case that produced no run file.
-void RecordFailure(const std::string& dir, const PlannedCase& pc, const CaseResult& r) {
-  const json doc = {{"schema", "openkrash.case-failure/1"},
-                    {"id", pc.id},
-                    {"label", pc.label},
-                    {"parameters", ParamsJson(pc.params)},
-                    {"status", r.status},
-                    {"message", r.message},
-                    {"program", std::string("openkrash ") + kVersion}};
-  WriteTextAtomically(CaseFailPath(dir, pc.id), doc.dump(1) + "\n");
+// DIR/cases/<id>.fail.json for a case that produced no run file. A case
+// that has a run file keeps it: a retried diverged case that now meets an
+// I/O error still has its earlier result. Writing the record can fail too
+// (the disk that is full): then nothing is recorded and the next sweep
+// runs the case again.
+void RecordFailure(const std::string& dir, const SweepPlan& plan, const PlannedCase& pc, const CaseResult& r) {
+  if (FileExists(CaseRunPath(dir, pc.id))) return;
+  json doc = {{"schema", "openkrash.case-failure/1"},
+              {"id", pc.id},
+              {"label", pc.label},
+              {"parameters", ParamsJson(pc.params)},
+              {"status", r.status},
+              {"message", r.message},
+              {"program", std::string("openkrash ") + kVersion},
+              {"recipe_hash", plan.recipe_hash}};
+  if (r.transient) doc["transient"] = true;
+  try {
+    WriteTextAtomically(CaseFailPath(dir, pc.id), doc.dump(1) + "\n");
+  } catch (const std::exception& e) {
+    spdlog::warn("sweep: case {}: cannot record its failure ({}); it runs again next time", pc.id, e.what());
+  }
 }
 
 // --- hand-off to the result writer (issue 14) --------------------------------
@@ -108,14 +128,14 @@ RunWriterOptions CaseWriterOptions(const Model& model, const SweepPlan& plan, co
   if (!model.output_compression.empty()) ParseCodec(model.output_compression.c_str(), &opt.codec);
   opt.writer = writer;
   if (writer)
-    opt.on_write_failure = [dir, pc, writer](RunStatus status, const std::string& error) {
+    opt.on_write_failure = [dir, &plan, pc, writer](RunStatus status, const std::string& error) {
       CaseResult f;
       f.id = pc.id;
       f.status = kCaseError;
       f.message = "cannot write the run file: " + error;
       spdlog::error("sweep: case {}: {}", pc.id, f.message);
       try {
-        RecordFailure(dir, pc, f);
+        RecordFailure(dir, plan, pc, f);
       } catch (const std::exception& e) {
         spdlog::error("sweep: case {}: cannot record the failure either: {}", pc.id, e.what());
       }
@@ -128,15 +148,31 @@ RunWriterOptions CaseWriterOptions(const Model& model, const SweepPlan& plan, co
 
 // --- plan --------------------------------------------------------------------
 
-PlannedCase MakePlannedCase(CaseParams params) {
+PlannedCase SweepPlan::Make(CaseParams params) const {
   PlannedCase pc;
-  pc.id = CaseId(params);
+  pc.id = CaseId(params, id_scheme);
   pc.label = CaseLabel(params);
   pc.params = std::move(params);
   return pc;
 }
 
-SweepPlan PlanSweep(const SweepSpec& spec) {
+std::vector<PlannedCase> SweepPlan::ListCases() const {
+  std::vector<PlannedCase> out;
+  out.reserve(case_count());
+  for (size_t i = 0; i < case_count(); ++i) out.push_back(Case(i));
+  return out;
+}
+
+std::string RecipeHash(const SweepPlan& plan) {
+  json outputs = {{"time_histories", plan.time_histories}};
+  if (plan.output_dt) outputs["output_dt"] = *plan.output_dt;
+  // Added only when set, so that older directories keep their recipe.
+  if (plan.precision) outputs["precision"] = *plan.precision;
+  if (plan.compression) outputs["compression"] = *plan.compression;
+  return HashText(std::string("openkrash ") + kVersion + "\n" + plan.base_model.dump() + "\n" + outputs.dump());
+}
+
+SweepPlan PlanSweepModel(const SweepSpec& spec) {
   SweepPlan plan;
   plan.sweep_file = spec.file;
   plan.model_path = spec.model_path;
@@ -148,10 +184,30 @@ SweepPlan PlanSweep(const SweepSpec& spec) {
   plan.precision = spec.outputs.precision;
   plan.compression = spec.outputs.compression;
   plan.bisection = spec.IsBisection();
-  std::vector<CaseParams> cases = plan.bisection ? GenerateOverCombinations(spec) : GenerateCases(spec);
-  plan.cases.reserve(cases.size());
-  for (CaseParams& c : cases) plan.cases.push_back(MakePlannedCase(std::move(c)));
+  plan.recipe_hash = RecipeHash(plan);
   return plan;
+}
+
+void PlanSweepCases(const SweepSpec& spec, SweepPlan* plan) {
+  plan->cases = plan->bisection ? GenerateOverCombinationTable(spec) : GenerateCaseTable(spec);
+}
+
+SweepPlan PlanSweep(const SweepSpec& spec) {
+  SweepPlan plan = PlanSweepModel(spec);
+  PlanSweepCases(spec, &plan);
+  return plan;
+}
+
+json CaseDocument(const SweepPlan& plan, const CaseParams& params, Diagnostics* d) {
+  json doc = plan.base_model;
+  ApplyCaseParams(doc, params, d);
+  if ((plan.output_dt || plan.precision || plan.compression) && doc.is_object()) {
+    if (!doc.contains("run") || !doc["run"].is_object()) doc["run"] = json::object();
+    if (plan.output_dt) doc["run"]["output_dt"] = *plan.output_dt;
+    if (plan.precision) doc["run"]["output_precision"] = *plan.precision;
+    if (plan.compression) doc["run"]["output_compression"] = *plan.compression;
+  }
+  return doc;
 }
 
 // --- one case ----------------------------------------------------------------
@@ -201,22 +257,63 @@ std::optional<CaseResult> ReadCaseResult(const std::string& dir, const std::stri
     const json doc = ReadJsoncFile(fail);
     r.status = doc.value("status", std::string(kCaseError));
     r.message = doc.value("message", std::string());
+    r.transient = doc.value("transient", false);
     return r;
   }
   return std::nullopt;
 }
 
+std::unordered_set<std::string> CasesToRetry(const std::string& dir, bool retry_failed) {
+  std::unordered_set<std::string> retry;
+  std::unordered_set<std::string> runs, fails;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(CasesDir(dir), ec)) {
+    const std::string name = entry.path().filename().string();
+    if (IsAtomicTempName(name)) continue;
+    if (EndsWith(name, ".fail.json")) fails.insert(name.substr(0, name.size() - 10));
+    else if (EndsWith(name, ".h5")) runs.insert(name.substr(0, name.size() - 3));
+  }
+  for (const std::string& id : fails) {
+    if (runs.count(id)) continue;  // the run file is the result
+    if (retry_failed) {
+      retry.insert(id);
+      continue;
+    }
+    try {
+      if (ReadJsoncFile(CaseFailPath(dir, id)).value("transient", false)) retry.insert(id);
+    } catch (const std::exception&) {
+      retry.insert(id);  // a record that does not read is no record
+    }
+  }
+  if (retry_failed) {
+    for (const std::string& id : runs) {
+      try {
+        if (ReadRunMetrics(h5::File::OpenReadOnly(CaseRunPath(dir, id))).status != kCaseFinished) retry.insert(id);
+      } catch (const std::exception&) {
+        // Unreadable run files are not retried here: they are reported where read.
+      }
+    }
+  }
+  return retry;
+}
+
+bool IsTransientFailure(const std::exception& e) {
+  return dynamic_cast<const std::bad_alloc*>(&e) != nullptr || dynamic_cast<const std::system_error*>(&e) != nullptr ||
+         dynamic_cast<const h5::Error*>(&e) != nullptr || dynamic_cast<const std::ios_base::failure*>(&e) != nullptr;
+}
+
 CaseResult RunCase(const SweepPlan& plan, const CaseParams& params, const std::string& dir,
                    const std::atomic<bool>* cancel, ResultWriter* writer) {
   const auto t0 = Clock::now();
-  const PlannedCase pc = MakePlannedCase(params);
+  const PlannedCase pc = plan.Make(params);
   CaseResult r;
   r.id = pc.id;
   auto cancelled = [&] { return cancel && cancel->load(std::memory_order_relaxed); };
-  auto fail = [&](const char* status, std::string message) {
+  auto fail = [&](const char* status, std::string message, bool transient = false) {
     r.status = status;
     r.message = std::move(message);
-    RecordFailure(dir, pc, r);
+    r.transient = transient;
+    RecordFailure(dir, plan, pc, r);
     r.seconds = SecondsSince(t0);
     return r;
   };
@@ -226,15 +323,9 @@ CaseResult RunCase(const SweepPlan& plan, const CaseParams& params, const std::s
   }
   try {
     // The case's model: the base document with its overrides, validated like a file.
-    json doc = plan.base_model;
     Diagnostics d;
-    if (!ApplyCaseParams(doc, params, &d)) return fail(kCaseInvalid, InputError::Format(plan.sweep_file, d));
-    if (plan.output_dt || plan.precision || plan.compression) {
-      if (!doc.contains("run") || !doc["run"].is_object()) doc["run"] = json::object();
-      if (plan.output_dt) doc["run"]["output_dt"] = *plan.output_dt;
-      if (plan.precision) doc["run"]["output_precision"] = *plan.precision;
-      if (plan.compression) doc["run"]["output_compression"] = *plan.compression;
-    }
+    json doc = CaseDocument(plan, params, &d);
+    if (!d.empty()) return fail(kCaseInvalid, InputError::Format(plan.sweep_file, d));
     std::optional<Model> model;
     try {
       model.emplace(CompileModelJson(doc, plan.model_path, doc.dump(1)));
@@ -252,6 +343,8 @@ CaseResult RunCase(const SweepPlan& plan, const CaseParams& params, const std::s
       r.status = kCaseCancelled;
       return r;
     }
+    // A failure recorded by an earlier run is superseded by this result.
+    ::unlink(CaseFailPath(dir, pc.id).c_str());
     r.status = s.status == RunStatus::kDiverged ? kCaseDiverged : kCaseFinished;
     r.message = s.message;
     r.metrics = s.FlatMetrics();
@@ -261,7 +354,9 @@ CaseResult RunCase(const SweepPlan& plan, const CaseParams& params, const std::s
       r.status = kCaseCancelled;
       return r;
     }
-    return fail(kCaseError, e.what());
+    const bool transient = IsTransientFailure(e);
+    const char* kind = dynamic_cast<const std::bad_alloc*>(&e) ? "out of memory: " : transient ? "I/O error: " : "";
+    return fail(kCaseError, kind + std::string(e.what()), transient);
   }
 }
 
@@ -287,60 +382,131 @@ int SweepReport::ExitStatus() const {
   return failed() > 0 ? 3 : 0;
 }
 
+namespace {
+
+// Moves what a sweep of another recipe left (cases, results table,
+// manifest) to DIR/superseded/<recipe>[-n]/; returns the number of case
+// files moved. Never deletes: the old results stay readable.
+uint64_t SupersedeCases(const std::string& dir, const std::string& old_recipe) {
+  const fs::path root = fs::path(dir) / "superseded";
+  fs::create_directories(root);
+  fs::path aside = root / (old_recipe.empty() ? std::string("unknown") : old_recipe);
+  for (int n = 2; fs::exists(aside); ++n) aside = root / (old_recipe + "-" + std::to_string(n));
+  fs::create_directories(aside);
+  uint64_t moved = 0;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(CasesDir(dir), ec))
+    if (!IsAtomicTempName(entry.path().filename().string())) ++moved;
+  if (fs::exists(CasesDir(dir))) fs::rename(CasesDir(dir), aside / "cases");
+  for (const char* name : {"results.h5", "manifest.json"})
+    if (fs::exists(fs::path(dir) / name)) fs::rename(fs::path(dir) / name, aside / name);
+  SyncDir(dir);
+  spdlog::warn("sweep: the model, the outputs or the program changed since {} was computed: its {} case file(s) "
+               "are moved to {} and every case runs again",
+               dir, moved, aside.string());
+  return moved;
+}
+
+// Output and memory of the whole sweep, against the machine (resource_guard.h).
+void GuardResources(const SweepSpec& spec, const Model& model, const SweepOptions& options) {
+  const RunEstimate one = EstimateRun(model, spec.outputs.time_histories);
+  // Bisection: at most MaxRuns searched cases per combination.
+  uint64_t cases = CountCases(spec);
+  if (spec.IsBisection()) {
+    if (const Parameter* search = spec.FindParameter(spec.envelope->search); search && spec.envelope->tolerance) {
+      const auto [lo, hi] = SearchRange(*search);
+      cases *= static_cast<uint64_t>(BisectionSearch::MaxRuns(lo, hi, *spec.envelope->tolerance));
+    }
+  }
+  const double n = static_cast<double>(cases);
+  const double k = static_cast<double>(spec.parameters.size());
+  const double listed = spec.IsBisection() || cases <= kMaxListedCases ? n : 0;
+  const double manifest = listed * (120 + 40 * k) + 64 * 1024.0;
+  const double table = n * 16 * (k + one.summary_metrics + 8);
+  const double disk = n * one.file_bytes + manifest + table;
+  const int jobs = static_cast<int>(std::min<double>(ResolveJobs(options.jobs), std::max(1.0, n)));
+  const double memory = jobs * one.memory_bytes + n * k * 8 + 2 * manifest + 64 * 1048576.0;
+  const Budget budget = MeasureBudget(options.dir, options.limits);
+  spdlog::info("sweep: estimate {} case(s) x up to {} ({} rows x {} values) = up to {} on disk (limit {}), up to {} "
+               "of memory at -j {} (limit {})",
+               cases, FormatBytes(one.file_bytes), one.rows, one.row_width, FormatBytes(disk),
+               FormatBytes(budget.disk_limit), FormatBytes(memory), jobs, FormatBytes(budget.memory_limit));
+  CheckBudget(spec.file, "the sweep", disk, memory, budget);
+}
+
+}  // namespace
+
 SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
   const auto t0 = Clock::now();
   const std::string& dir = options.dir;
-  const SweepPlan plan = PlanSweep(spec);
+  // Everything that can refuse the sweep comes before DIR is touched.
+  SweepPlan plan = PlanSweepModel(spec);
+  const Model model = CheckSweepAgainstModel(spec, plan);
+  GuardResources(spec, model, options);
+  PlanSweepCases(spec, &plan);
 
-  // The directory, and whether it is ours.
-  fs::create_directories(CasesDir(dir));
+  // The directory, ours alone (or this shard's).
+  fs::create_directories(dir);
+  const std::string shard_name = std::to_string(options.shard.k) + "-of-" + std::to_string(options.shard.n);
+  DirLock lock = DirLock::Acquire(dir, options.shard.n > 1 ? DirLock::Mode::kShard : DirLock::Mode::kExclusive,
+                                  shard_name,
+                                  LockHolderText(options.command.empty() ? "openkrash sweep " + spec.file + " -o " + dir
+                                                                         : options.command));
+  SweepReport report;
   std::vector<PlannedCase> extra;  // bisection cases found by an earlier run
-  if (std::optional<Manifest> old = ReadManifest(dir)) {
-    const Manifest now = MakeManifest(spec, plan);
-    if (old->sweep_hash != spec.text_hash) {
-      if (!options.force) {
+  if (std::optional<Manifest> old = ReadManifest(dir, /*generate=*/false)) {
+    const std::string program = std::string("openkrash ") + kVersion;
+    const bool legacy = old->identity < kManifestIdentity;
+    const bool same_sweep = old->sweep_hash == (legacy ? spec.text_hash : spec.doc_hash);
+    const bool same_recipe = legacy ? old->recipe_hash == LegacyRecipeHash(plan) && old->program == program
+                                    : old->recipe_hash == plan.recipe_hash;
+    if (!same_sweep && !options.force) {
+      Diagnostics d;
+      d.Error("/sweep_hash", "holds the results of another sweep file (\"" + old->sweep_file + "\", hash " +
+                                 old->sweep_hash + "; \"" + spec.file + "\" as parsed hashes to " + spec.doc_hash +
+                                 "; comments and layout do not count): use another output directory, or --force "
+                                 "to reuse this one");
+      throw InputError(ManifestPath(dir), d);
+    }
+    if (!same_recipe) {
+      if (!lock.alone()) {
         Diagnostics d;
-        d.Error("/sweep_hash", "holds the results of another sweep file (\"" + old->sweep_file + "\", hash " +
-                                   old->sweep_hash + "; \"" + spec.file + "\" hashes to " + spec.text_hash +
-                                   "): use another output directory, or --force to reuse this one");
+        d.Error("/recipe_hash", "other shards are running in this directory with another model, outputs block or "
+                                "program version: let them finish first");
         throw InputError(ManifestPath(dir), d);
       }
-      if (old->recipe_hash != now.recipe_hash) {
-        const std::string aside = dir + "/cases.superseded-" + old->sweep_hash;
-        fs::remove_all(aside);
-        fs::rename(CasesDir(dir), aside);
-        fs::create_directories(CasesDir(dir));
-        spdlog::warn("sweep: --force: the model or outputs changed; previous cases moved to {}", aside);
-      } else {
-        spdlog::info("sweep: --force: same model and outputs; finished cases are kept");
+      report.superseded = SupersedeCases(dir, old->recipe_hash);
+    } else {
+      // The directory's cases stand: keep its case id scheme.
+      plan.id_scheme = old->case_ids;
+      if (!same_sweep) spdlog::info("sweep: --force: same model and outputs; finished cases are kept");
+      if (same_sweep && plan.bisection) {
+        const std::optional<Manifest> full = ReadManifest(dir);
+        for (const PlannedCase& c : full->cases) extra.push_back(c);
       }
-    } else if (plan.bisection) {
-      for (const PlannedCase& c : old->cases) extra.push_back(c);
     }
   }
+  fs::create_directories(CasesDir(dir));
   WriteManifest(dir, MakeManifest(spec, plan, extra));
-  const int stale = RemoveStaleTemps(CasesDir(dir)) + RemoveStaleTemps(dir);
-  if (stale > 0) spdlog::info("sweep: removed {} unfinished temporary file(s) of an earlier run", stale);
-
-  // This shard's cases, and which of them an earlier run finished.
-  const std::unordered_set<std::string> finished = ListFinishedCases(dir);
-  std::vector<const PlannedCase*> mine, todo;
-  for (size_t i = 0; i < plan.cases.size(); ++i) {
-    if (!options.shard.Takes(i)) continue;
-    mine.push_back(&plan.cases[i]);
-    if (!finished.count(plan.cases[i].id)) todo.push_back(&plan.cases[i]);
+  if (lock.alone()) {
+    const int stale = RemoveStaleTemps(CasesDir(dir)) + RemoveStaleTemps(dir);
+    if (stale > 0) spdlog::info("sweep: removed {} unfinished temporary file(s) of an earlier run", stale);
   }
+  lock.Share();
 
-  SweepReport report;
-  const uint64_t skipped = plan.bisection ? 0 : mine.size() - todo.size();
-  Progress progress(plan.bisection ? 0 : mine.size(), skipped,
-                    Progress::AutoMode(options.progress));
+  // Recorded failures to run again, and this shard's share of the cases.
+  const std::unordered_set<std::string> retry = CasesToRetry(dir, options.retry_failed);
+  uint64_t mine = 0;
+  for (size_t i = 0; i < plan.case_count(); ++i) mine += options.shard.Takes(i);
+
+  Progress progress(plan.bisection ? 0 : mine, 0, Progress::AutoMode(options.progress));
   std::mutex mu;  // guards report
   auto observe = [&](const CaseResult& r) {
     if (!r.recorded()) return;
     if (options.on_case) options.on_case(r);
     if (plan.bisection) progress.AddTotal(1);
-    if (!r.from_disk || plan.bisection) progress.CaseDone(!r.ok());
+    if (r.from_disk && !plan.bisection) progress.CaseSkipped();
+    else progress.CaseDone(!r.ok());
     if (!r.ok() && !r.from_disk) {
       const std::string first = r.message.substr(0, r.message.find('\n'));
       spdlog::warn("sweep: case {}: {}: {}", r.id, r.status, first);
@@ -348,6 +514,7 @@ SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
     std::lock_guard<std::mutex> lock(mu);
     ++report.total;
     if (r.from_disk) ++report.skipped;
+    else if (retry.count(r.id)) ++report.retried;
     report.case_seconds += r.seconds;
     report.write_seconds += r.write_seconds;
     if (r.status == kCaseFinished) ++report.finished;
@@ -358,11 +525,21 @@ SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
 
   bool search_complete = true;
   {
-    CasePool pool(plan, dir, options.jobs, options.cancel, observe);
+    CasePool pool(plan, dir, options.jobs, options.cancel, observe,
+                  {.remember_results = plan.bisection, .rerun = &retry});
     if (plan.bisection) {
       SweepPlan shard_plan = plan;
-      shard_plan.cases.clear();
-      for (const PlannedCase* c : mine) shard_plan.cases.push_back(*c);
+      std::vector<double> values;
+      size_t count = 0;
+      const size_t k = plan.cases.names.size();
+      for (size_t i = 0; i < plan.case_count(); ++i) {
+        if (!options.shard.Takes(i)) continue;
+        values.insert(values.end(), plan.cases.values.begin() + static_cast<ptrdiff_t>(i * k),
+                      plan.cases.values.begin() + static_cast<ptrdiff_t>((i + 1) * k));
+        ++count;
+      }
+      shard_plan.cases.values = std::move(values);
+      shard_plan.cases.count = count;
       search_complete = RunBisectionSweep(spec, shard_plan, pool, dir);
       pool.Wait();
       WriteManifest(dir, MakeManifest(spec, plan, [&] {
@@ -373,8 +550,12 @@ SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
     } else {
       // Finished cases go through the pool too (read back, not run), so the
       // report counts their statuses; it is cheap next to running them.
-      for (const PlannedCase* c : mine) pool.Submit(c->params);
-      pool.Wait();
+      // The pool takes the cases one at a time as threads come free, so a
+      // design of any size holds no more than the running cases.
+      pool.RunIndexed(plan.case_count(), [&](size_t i) -> std::optional<CaseParams> {
+        if (!options.shard.Takes(i)) return std::nullopt;
+        return plan.cases.Row(i);
+      });
     }
     // Files the result writer could not write: recorded as errors, not as
     // the status the engine reported.
@@ -389,14 +570,14 @@ SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
 
   report.cancelled = options.cancel && options.cancel->load();
   if (!plan.bisection) {
-    report.remaining = mine.size() - std::min<uint64_t>(mine.size(), report.total);
-    const std::unordered_set<std::string> now_finished = ListFinishedCases(dir);
-    report.all_done = true;
-    for (const PlannedCase& c : plan.cases)
-      if (!now_finished.count(c.id)) {
-        report.all_done = false;
-        break;
-      }
+    report.remaining = mine - std::min<uint64_t>(mine, report.total);
+    report.all_done = false;
+    if (!report.cancelled) {
+      const std::unordered_set<std::string> now_finished = ListFinishedCases(dir);
+      report.all_done = now_finished.size() >= plan.case_count();
+      for (size_t i = 0; report.all_done && i < plan.case_count(); ++i)
+        if (!now_finished.count(plan.Case(i).id)) report.all_done = false;
+    }
   } else {
     report.all_done = search_complete && !report.cancelled && options.shard.n == 1;
     if (report.cancelled) report.remaining = 1;  // unknown how many; at least one

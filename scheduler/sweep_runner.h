@@ -22,11 +22,20 @@
 // (an invalid case or one that threw; written atomically). Both appear by
 // an atomic rename, so SIGKILL at any moment leaves each case either
 // finished or absent (plus perhaps a "*.tmp-PID-N" file, removed on the next
-// start). A rerun skips finished cases and runs the rest; a cancelled case
-// (SIGINT) commits nothing. Since a case's id is a hash of its parameter
-// values (case_id.h), two processes never write the same case under
-// different names; two shards that overlap would at worst both write the
-// same bytes to the same name.
+// start). A rerun skips finished cases and runs the rest, and the recorded
+// failures that said nothing about the case (out of memory, I/O errors:
+// CaseResult::transient; with --retry-failed every failure); a cancelled
+// case (SIGINT) commits nothing, and a killed one leaves nothing. Since a
+// case's id is a hash of its parameter values (case_id.h), two processes
+// never write the same case under different names; two shards that overlap
+// would at worst both write the same bytes to the same name.
+//
+// Identity. What else a case is computed from (the model as parsed, the
+// outputs block, the program version: RecipeHash) is the directory's,
+// recorded in its manifest; a sweep with another recipe moves the old
+// cases aside before it runs (manifest.h), so every file under DIR/cases
+// was computed from the current model. One process (or one process per
+// shard) works in a directory at a time (dir_lock.h).
 //
 // Exit status of `openkrash sweep` (commands.h): 0 every case of this
 // process (shard) finished normally; 3 (kExitDiverged) some diverged, were
@@ -45,6 +54,8 @@
 #include <nlohmann/json.hpp>
 
 #include "scheduler/case_id.h"
+#include "scheduler/design.h"
+#include "scheduler/resource_guard.h"
 #include "scheduler/sweep_spec.h"
 
 namespace openkrash {
@@ -54,7 +65,7 @@ class ResultWriter;
 
 // One case of the plan.
 struct PlannedCase {
-  std::string id;     // CaseId(params)
+  std::string id;     // CaseId(params, the plan's id scheme)
   std::string label;  // CaseLabel(params)
   CaseParams params;  // in the sweep's parameter order
 };
@@ -71,15 +82,38 @@ struct SweepPlan {
   std::optional<std::string> compression;  // outputs.compression, overrides /run/output_compression
   // Gridded sweeps: every case. Bisection envelopes: the combinations of the
   // `over` parameters (no search value); the search adds cases as it goes.
-  std::vector<PlannedCase> cases;
+  CaseTable cases;
   bool bisection = false;
+  // How case ids are made: kLabelHash for a new directory, the directory's
+  // own scheme when it has one (RunSweep sets it from the manifest).
+  CaseIdScheme id_scheme = CaseIdScheme::kLabelHash;
+  std::string recipe_hash;  // RecipeHash(*this), set by PlanSweepModel
+
+  size_t case_count() const { return cases.count; }
+  PlannedCase Case(size_t i) const { return Make(cases.Row(i)); }
+  PlannedCase Make(CaseParams params) const;
+  // Every case (small plans: manifests, tests).
+  std::vector<PlannedCase> ListCases() const;
 };
 
 // Reads the model and generates the cases. Throws InputError (sweep or
-// model file) or JsoncSyntaxError.
+// model file) or JsoncSyntaxError. PlanSweepModel does the first half
+// (no cases), for the checks that must come before generating a large
+// design; PlanSweepCases the second.
 SweepPlan PlanSweep(const SweepSpec& spec);
+SweepPlan PlanSweepModel(const SweepSpec& spec);
+void PlanSweepCases(const SweepSpec& spec, SweepPlan* plan);
 
-PlannedCase MakePlannedCase(CaseParams params);
+// What a case computes from, besides its parameters: the model as parsed
+// (not its comments or layout), the outputs block and the program version.
+// A directory whose cases were computed from another recipe is out of date
+// (manifest.h).
+std::string RecipeHash(const SweepPlan& plan);
+
+// The model document of one case: the base model with the case's values
+// and the sweep's output_dt. Problems applying a value go to `d` (sweep
+// file paths); returns the document as far as it got.
+nlohmann::json CaseDocument(const SweepPlan& plan, const CaseParams& params, Diagnostics* d);
 
 // Status of a case, as recorded. "finished" and "diverged" come from the
 // engine (a run file exists); "invalid" (the overridden model does not
@@ -100,6 +134,10 @@ struct CaseResult {
   // invalid/error/cancelled.
   std::vector<std::pair<std::string, double>> metrics;
   bool from_disk = false;  // finished by an earlier run; read back, not run
+  // An error that says nothing about the case: out of memory, or an I/O
+  // error writing its file (disk full, quota, a lost mount). Recorded with
+  // "transient": true, and run again by the next sweep (retry below).
+  bool transient = false;
   double seconds = 0;        // wall time of the case (0 when from_disk)
   double write_seconds = 0;  // of which keeping rows and handing them to the result writer
   bool recorded() const { return status != kCaseCancelled; }
@@ -124,6 +162,17 @@ std::unordered_set<std::string> ListFinishedCases(const std::string& dir);
 // it is not finished. Throws h5::Error if the run file cannot be read.
 std::optional<CaseResult> ReadCaseResult(const std::string& dir, const std::string& id);
 
+// Which recorded cases the next sweep runs again (README "Resuming"):
+// failures recorded as transient (out of memory, I/O errors) always; with
+// `retry_failed` also invalid, error and diverged cases. One directory scan,
+// plus reading the failure records (and, with retry_failed, every run
+// file's status).
+std::unordered_set<std::string> CasesToRetry(const std::string& dir, bool retry_failed);
+
+// Whether an exception thrown while running a case says nothing about the
+// case itself (std::bad_alloc, std::system_error, h5::Error, I/O).
+bool IsTransientFailure(const std::exception& e);
+
 // Runs one case and records its result under DIR/cases (which must exist).
 // Never throws for a problem of the case itself: that becomes its status.
 // With `cancel` set while running, nothing is recorded (status "cancelled").
@@ -147,8 +196,11 @@ struct SweepOptions {
   std::string dir;               // result directory, created if absent
   int jobs = 0;                  // worker threads, 0 = all cores
   bool force = false;            // reuse a DIR made by another sweep file
+  bool retry_failed = false;     // run recorded invalid/error/diverged cases again
   bool progress = true;          // live bar on a terminal / periodic log lines
   Shard shard;
+  ResourceLimits limits;         // --max-output, --max-memory
+  std::string command;           // the command line, for the lock file
   const std::atomic<bool>* cancel = nullptr;  // SIGINT: stop, record nothing partial
   // Sees every recorded case (run now or read back, CaseResult::from_disk),
   // on a pool thread, concurrently across cases: the sweep service's live
@@ -159,6 +211,8 @@ struct SweepOptions {
 struct SweepReport {
   uint64_t total = 0;      // cases of this shard (bisection: cases run or found)
   uint64_t skipped = 0;    // finished by an earlier run
+  uint64_t retried = 0;    // recorded failures run again (transient, --retry-failed)
+  uint64_t superseded = 0; // case files moved aside: computed from another recipe
   uint64_t finished = 0;   // status finished (this run or earlier)
   uint64_t diverged = 0;
   uint64_t invalid = 0;
@@ -174,10 +228,15 @@ struct SweepReport {
   int ExitStatus() const;  // 0, 3 or 130 as documented above
 };
 
-// Plans, checks DIR/manifest.json, writes it, removes stale temporaries,
-// runs the shard's unfinished cases in a CasePool and, when every case of the
-// sweep is finished, calls OnSweepFinished(dir). Throws InputError for bad
-// input (including a manifest of another sweep without `force`).
+// Plans and checks the sweep against its model (sweep_check.h) and the
+// machine (resource_guard.h) before touching DIR; then creates DIR, locks it
+// (dir_lock.h), checks DIR/manifest.json (manifest.h: another sweep is
+// refused without `force`; cases of another recipe are moved aside), writes
+// it, removes stale temporaries, runs the shard's unfinished cases in a
+// CasePool and, when every case of the sweep is finished, calls
+// OnSweepFinished(dir). Throws InputError for bad input (including a
+// manifest of another sweep without `force`, a DIR in use, an estimate over
+// the limits).
 SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options);
 
 // --- hooks for the aggregation stage (sweep_hooks.cc, replaced there) ------

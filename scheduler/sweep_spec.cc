@@ -721,7 +721,7 @@ std::vector<double> GridValues(double lo, double hi, int n) {
 
 SweepSpec ParseSweep(const std::string& text,
                      const std::string& file_for_messages,
-                     const std::string& base_dir) {
+                     const std::string& base_dir, bool check_model) {
   Json doc = ParseJsoncOrdered(text, file_for_messages);
   Diagnostics diags;
   SweepSpec s;
@@ -731,7 +731,9 @@ SweepSpec ParseSweep(const std::string& text,
     diags.Error("", "a sweep file must be a JSON object, got " + Show(doc));
     throw InputError(file_for_messages, diags);
   }
-  s.raw = nlohmann::json::parse(doc.dump());
+  s.ordered_text = doc.dump();
+  s.doc_hash = HashText(s.ordered_text);
+  s.raw = nlohmann::json::parse(s.ordered_text);
   CheckKeys(doc, "", kTopLevelKeys, &diags);
 
   if (!doc.contains("schema")) {
@@ -765,7 +767,9 @@ SweepSpec ParseSweep(const std::string& text,
     }
     s.model_path = model.lexically_normal().string();
     std::error_code ec;
-    if (!fs::is_regular_file(model, ec)) {
+    if (!check_model) {
+      model_found = false;
+    } else if (!fs::is_regular_file(model, ec)) {
       diags.Error("/model", "model file " + Quote(given) +
                                 " not found (looked at " +
                                 Quote(s.model_path) + ")");

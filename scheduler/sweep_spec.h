@@ -139,7 +139,11 @@ struct SweepSpec {
   std::optional<Envelope> envelope;
   Outputs outputs;
   nlohmann::json raw;        // the whole file as parsed (keys sorted)
-  std::string text_hash;     // HashText of the file's bytes (case_id.h)
+  std::string ordered_text;  // the whole file as parsed, keys in file order
+                             // (a dump: no comments, no layout)
+  std::string doc_hash;      // HashText(ordered_text): what identifies it
+  std::string text_hash;     // HashText of the file's bytes (case_id.h),
+                             // the identity of directories made before
 
   // nullptr if there is no parameter of that name.
   const Parameter* FindParameter(std::string_view name) const;
@@ -158,9 +162,11 @@ struct SweepSpec {
 // scale: parameter must name a number or a curve whose loads can be scaled
 // (a load_deflection table or a standard curve), and its values must be
 // > 0. Throws JsoncSyntaxError or InputError.
+// With `check_model` false the model file is neither needed nor read (a
+// manifest's sweep, to generate its cases again).
 SweepSpec ParseSweep(const std::string& text,
                      const std::string& file_for_messages,
-                     const std::string& base_dir);
+                     const std::string& base_dir, bool check_model = true);
 
 // Reads `path` and parses it with base_dir = its directory.
 SweepSpec LoadSweepFile(const std::string& path);

@@ -162,7 +162,7 @@ TEST_CASE("results.h5 holds a row per case with parameters, metrics, criteria an
           "[aggregate]") {
   const fs::path dir = Scratch("table");
   const std::string sweep = WriteSweep(dir, R"(
-    "criteria": {"floor_g_max": 30, "metrics": [{"metric": "no_such_metric", "max": 1}]},
+    "criteria": {"floor_g_max": 30, "metrics": [{"metric": "first_rupture_t", "max": 1}]},
     "parameters": {"vertical_velocity": {"values": [2, 3]},
                    "/springs/pad/stiffness": {"values": [-1, 5e5]}},
     "envelope": {"over": ["/springs/pad/stiffness"], "search": "vertical_velocity"})");
@@ -175,16 +175,16 @@ TEST_CASE("results.h5 holds a row per case with parameters, metrics, criteria an
   REQUIRE(t.rows == 4);
   for (const char* col : {"id", "label", "status", "message", "vertical_velocity", "/springs/pad/stiffness",
                           "floor_g_max", "masses/block/peak_accel_g", "pass", "margin", "governing",
-                          "pass:floor_g_max", "margin:floor_g_max", "pass:no_such_metric:max",
-                          "margin:no_such_metric:max"}) {
-    INFO(col);
-    REQUIRE(t.Find(col) >= 0);
-  }
+                          "pass:floor_g_max", "margin:floor_g_max", "pass:first_rupture_t:max",
+                          "margin:first_rupture_t:max"})
+    CHECK(t.Find(col) >= 0);
   const auto& status = t.columns[t.Find("status")].s;
   const auto& k = t.columns[t.Find("/springs/pad/stiffness")].f;
   const auto& pass = t.columns[t.Find("pass")].i;
   const auto& gpass = t.columns[t.Find("pass:floor_g_max")].i;
-  const auto& upass = t.columns[t.Find("pass:no_such_metric:max")].i;
+  // first_rupture_t is a metric of the model (sweep_check.h) that only a
+  // run with a rupture reports: absent here, so "unknown".
+  const auto& upass = t.columns[t.Find("pass:first_rupture_t:max")].i;
   const auto& governing = t.columns[t.Find("governing")].s;
   const auto& ids = t.columns[t.Find("id")].s;
   for (size_t i = 0; i < t.rows; ++i) {
@@ -208,7 +208,7 @@ TEST_CASE("results.h5 holds a row per case with parameters, metrics, criteria an
   CHECK(env.columns[env.Find("flag")].s[0] == "below_range");  // k = -1: invalid everywhere
   CHECK(env.columns[env.Find("governing")].s[0] == "invalid");
   CHECK(env.columns[env.Find("flag")].s[1] == "unknown");
-  CHECK(env.columns[env.Find("notes")].s[1].find("no_such_metric") != std::string::npos);
+  CHECK(env.columns[env.Find("notes")].s[1].find("first_rupture_t") != std::string::npos);
 }
 
 }  // namespace

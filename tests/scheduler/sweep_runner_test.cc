@@ -21,118 +21,16 @@
 #include "scheduler/jsonc.h"
 #include "scheduler/manifest.h"
 #include "scheduler/result_writer.h"
-
-extern char** environ;
+#include "sweep_test_util.h"
 
 namespace openkrash {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using namespace sweep_test;
 
-fs::path Scratch(const std::string& name) {
-  static const fs::path root = fs::temp_directory_path() /
-      ("openkrash_sweep_runner_test_" + std::to_string(::getpid()));
-  fs::path d = root / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-// A sweep file over the bundled drop-linear model, written into `dir`.
-std::string WriteSweep(const fs::path& dir, const std::string& parameters, const std::string& extra = "",
-                       bool time_histories = true) {
-  const std::string model = std::string(OPENKRASH_SOURCE_DIR) + "/cases/drop-linear.json";
-  const fs::path path = dir / "sweep.json";
-  std::ofstream(path) << "{\"schema\": \"openkrash.sweep/1\", \"model\": \"" << model << "\",\n"
-                      << " \"parameters\": {" << parameters << "},\n"
-                      << " \"outputs\": {\"time_histories\": " << (time_histories ? "true" : "false") << "}"
-                      << extra << "}\n";
-  return path.string();
-}
-
-SweepReport Sweep(const std::string& sweep, const fs::path& out, int jobs, bool force = false) {
-  SweepOptions opt;
-  opt.dir = out.string();
-  opt.jobs = jobs;
-  opt.force = force;
-  opt.progress = false;
-  return RunSweep(LoadSweepFile(sweep), opt);
-}
-
-// Every file under DIR/cases, by name.
-std::set<std::string> CaseFiles(const fs::path& out) {
-  std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator(out / "cases")) names.insert(e.path().filename().string());
-  return names;
-}
-
-// Runs the openkrash binary; returns its pid. Output goes to `log`.
-pid_t Spawn(const std::vector<std::string>& args, const fs::path& log) {
-  std::vector<char*> argv;
-  std::string bin = OPENKRASH_BINARY;
-  argv.push_back(bin.data());
-  std::vector<std::string> copy = args;
-  for (std::string& a : copy) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, bin.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  REQUIRE(rc == 0);
-  return pid;
-}
-
-int WaitExit(pid_t pid) {
-  int status = 0;
-  REQUIRE(::waitpid(pid, &status, 0) == pid);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return WEXITSTATUS(status);
-}
-
-int Run(const std::vector<std::string>& args, const fs::path& log) { return WaitExit(Spawn(args, log)); }
-
-std::string ReadAll(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-size_t CountSuffix(const std::set<std::string>& names, const std::string& suffix) {
-  size_t n = 0;
-  for (const std::string& s : names)
-    if (s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0 &&
-        !IsAtomicTempName(s))
-      ++n;
-  return n;
-}
-
-// Waits until DIR/cases holds at least `n` run files (or `timeout` passes).
-bool WaitForCaseFiles(const fs::path& out, size_t n, double timeout) {
-  const auto t0 = std::chrono::steady_clock::now();
-  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < timeout) {
-    if (fs::exists(out / "cases") && CountSuffix(CaseFiles(out), ".h5") >= n) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return false;
-}
-
-// Every manifest case has exactly one committed file, which opens and says
-// which case it is; nothing else is in cases/.
-void CheckEveryCaseOnce(const fs::path& out) {
-  const std::optional<Manifest> m = ReadManifest(out.string());
-  REQUIRE(m);
-  std::set<std::string> expected;
-  for (const PlannedCase& c : m->cases) expected.insert(c.id + ".h5");
-  CHECK(CaseFiles(out) == expected);
-  for (const PlannedCase& c : m->cases) {
-    const h5::File f = h5::File::OpenReadOnly(CaseRunPath(out.string(), c.id));
-    CHECK(f.ReadAttrString("/", "case_id") == c.id);
-    CHECK(f.ReadAttrString("/summary", "status") == "finished");
-  }
-}
+fs::path Scratch(const std::string& name) { return sweep_test::Scratch("sweep_runner", name); }
 
 // Names of every dataset under `group`, recursively.
 void ListDatasets(const h5::File& f, const std::string& group, std::vector<std::string>* out) {
@@ -157,7 +55,7 @@ TEST_CASE("every case of a small sweep has a run file that opens and carries its
   const std::optional<Manifest> m = ReadManifest((dir / "out").string());
   REQUIRE(m);
   CHECK(m->schema == kManifestSchema);
-  CHECK(m->sweep_hash == HashText(ReadAll(sweep)));
+  CHECK(m->sweep_hash == LoadSweepFile(sweep).doc_hash);
   REQUIRE(m->cases.size() == 6);
   // Case order is the design's: vertical_velocity slowest.
   CHECK(m->cases[1].label == "vertical_velocity=4,/springs/pad/stiffness=1000000");
@@ -204,12 +102,12 @@ TEST_CASE("a case handed to the result writer is reported finished, and a file t
   const SweepPlan plan = PlanSweep(LoadSweepFile(WriteSweep(dir, R"("vertical_velocity": {"values": [4]})")));
   fs::create_directories(dir / "ok" / "cases");
   ResultWriter writer;
-  const CaseResult ok = RunCase(plan, plan.cases[0].params, (dir / "ok").string(), nullptr, &writer);
+  const CaseResult ok = RunCase(plan, plan.cases.Row(0), (dir / "ok").string(), nullptr, &writer);
   CHECK(ok.status == kCaseFinished);
   writer.Drain();
   CHECK(fs::exists(CaseRunPath((dir / "ok").string(), ok.id)));
   // No cases/ directory: the commit fails on the writer's side.
-  const CaseResult lost = RunCase(plan, plan.cases[0].params, (dir / "gone").string(), nullptr, &writer);
+  const CaseResult lost = RunCase(plan, plan.cases.Row(0), (dir / "gone").string(), nullptr, &writer);
   CHECK(lost.status == kCaseFinished);  // the engine finished; the file comes later
   writer.Drain();
   const std::vector<ResultWriter::Failure> f = writer.Failures();
@@ -231,7 +129,7 @@ TEST_CASE("a case whose model does not compile is recorded as invalid and the ot
   const auto names = CaseFiles(dir / "out");
   CHECK(CountSuffix(names, ".h5") == 2);
   REQUIRE(CountSuffix(names, ".fail.json") == 1);
-  const std::string bad = CaseId({{"/masses/block/mass", -5}, {"vertical_velocity", 5}});
+  const std::string bad = CaseId({{"/masses/block/mass", -5}, {"vertical_velocity", 5}}, CaseIdScheme::kLabelHash);
   const json fail = ReadJsoncFile(CaseFailPath((dir / "out").string(), bad));
   CHECK(fail["status"] == "invalid");
   CHECK(fail["id"] == bad);
@@ -349,21 +247,25 @@ TEST_CASE("a different sweep file pointed at the same directory is refused, and 
   const fs::path log = dir / "log.txt";
   REQUIRE(Run({"sweep", sweep, "-o", out, "-j", "1", "--no-progress"}, log) == 0);
   const auto t_before = fs::last_write_time(dir / "out" / "cases");
-  // Same cases and model, but not the same file.
-  std::ofstream(sweep, std::ios::app) << "// edited\n";
+  // The same sweep with a criterion more: the same cases and model, but
+  // not the same sweep.
+  const std::string sweep2 =
+      WriteSweep(dir, R"("vertical_velocity": {"values": [5, 7]})", R"(, "criteria": {"floor_g_max": 30})");
   fs::remove(log);
-  CHECK(Run({"sweep", sweep, "-o", out, "-j", "1", "--no-progress"}, log) == 2);
+  CHECK(Run({"sweep", sweep2, "-o", out, "-j", "1", "--no-progress"}, log) == 2);
   const std::string msg = ReadAll(log);
   CHECK(msg.find("manifest.json:/sweep_hash:") != std::string::npos);
   CHECK(msg.find("--force") != std::string::npos);
-  CHECK(Run({"sweep", sweep, "-o", out, "-j", "1", "--no-progress", "--force"}, log) == 0);
-  CHECK(ReadManifest(out)->sweep_hash == HashText(ReadAll(sweep)));
-  CHECK(fs::last_write_time(dir / "out" / "cases") == t_before);  // same model: cases kept
-  // A changed model recipe moves the old cases aside.
-  const std::string edited_hash = HashText(ReadAll(sweep));
-  const std::string sweep2 = WriteSweep(dir, R"("vertical_velocity": {"values": [5, 7]})", "", false);
   CHECK(Run({"sweep", sweep2, "-o", out, "-j", "1", "--no-progress", "--force"}, log) == 0);
-  CHECK(fs::exists(dir / "out" / ("cases.superseded-" + edited_hash) / (ReadManifest(out)->cases[0].id + ".h5")));
+  CHECK(ReadManifest(out)->sweep_hash == LoadSweepFile(sweep2).doc_hash);
+  CHECK(fs::last_write_time(dir / "out" / "cases") == t_before);  // same model: cases kept
+  // A changed recipe (here the outputs block) moves the old cases aside.
+  const std::string old_recipe = ReadManifest(out)->recipe_hash;
+  const std::string first_id = ReadManifest(out)->cases[0].id;
+  const std::string sweep3 = WriteSweep(dir, R"("vertical_velocity": {"values": [5, 7]})", "", false);
+  CHECK(Run({"sweep", sweep3, "-o", out, "-j", "1", "--no-progress", "--force"}, log) == 0);
+  CHECK(fs::exists(dir / "out" / "superseded" / old_recipe / "cases" / (first_id + ".h5")));
+  CHECK(fs::exists(dir / "out" / "superseded" / old_recipe / "manifest.json"));
   CheckEveryCaseOnce(dir / "out");
 }
 
