@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "engine/compile_warnings.h"
 #include "engine/diagnostics.h"
 #include "engine/energy.h"
 #include "engine/simulation.h"
@@ -120,6 +121,8 @@ int CommandRun(const RunArgs& a) {
   std::printf("%s: %s at t = %.6g s after %lld steps -> %s\n", a.model.c_str(), StatusName(s.status),
               s.t_reached, static_cast<long long>(s.steps), a.output.c_str());
   if (!s.message.empty()) std::fprintf(stderr, "%s: %s\n", a.model.c_str(), s.message.c_str());
+  for (const std::string& w : CrushBeyondLength(m, s.FlatMetrics()))
+    std::fprintf(stderr, "%s: warning: %s\n", a.model.c_str(), w.c_str());
   if (!a.quiet) {
     // Every metric by its one name (engine/metrics.h), as query and criteria spell it.
     const auto metrics = s.FlatMetrics();

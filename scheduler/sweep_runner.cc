@@ -14,6 +14,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "engine/compile_warnings.h"
 #include "engine/simulation.h"
 #include "openkrash/version.h"
 #include "scheduler/atomic_file.h"
@@ -348,6 +349,7 @@ CaseResult RunCase(const SweepPlan& plan, const CaseParams& params, const std::s
     r.status = s.status == RunStatus::kDiverged ? kCaseDiverged : kCaseFinished;
     r.message = s.message;
     r.metrics = s.FlatMetrics();
+    r.warnings = CrushBeyondLength(*model, r.metrics);
     return r;
   } catch (const std::exception& e) {
     if (cancelled()) {
@@ -517,6 +519,7 @@ SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
     else if (retry.count(r.id)) ++report.retried;
     report.case_seconds += r.seconds;
     report.write_seconds += r.write_seconds;
+    if (!r.warnings.empty() && report.warned++ == 0) report.first_warning = "case " + r.id + ": " + r.warnings[0];
     if (r.status == kCaseFinished) ++report.finished;
     else if (r.status == kCaseDiverged) ++report.diverged;
     else if (r.status == kCaseInvalid) ++report.invalid;
@@ -582,6 +585,8 @@ SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
     report.all_done = search_complete && !report.cancelled && options.shard.n == 1;
     if (report.cancelled) report.remaining = 1;  // unknown how many; at least one
   }
+  if (report.warned > 0)
+    spdlog::warn("sweep: {} case(s) crushed a spring beyond its length, e.g. {}", report.warned, report.first_warning);
   report.seconds = SecondsSince(t0);
   if (report.all_done && !report.cancelled) OnSweepFinished(dir);
   return report;

@@ -138,6 +138,9 @@ struct CaseResult {
   // error writing its file (disk full, quota, a lost mount). Recorded with
   // "transient": true, and run again by the next sweep (retry below).
   bool transient = false;
+  // Run warnings (engine/compile_warnings.h CrushBeyondLength); empty when
+  // read back from disk.
+  std::vector<std::string> warnings;
   double seconds = 0;        // wall time of the case (0 when from_disk)
   double write_seconds = 0;  // of which keeping rows and handing them to the result writer
   bool recorded() const { return status != kCaseCancelled; }
@@ -213,6 +216,8 @@ struct SweepReport {
   uint64_t skipped = 0;    // finished by an earlier run
   uint64_t retried = 0;    // recorded failures run again (transient, --retry-failed)
   uint64_t superseded = 0; // case files moved aside: computed from another recipe
+  uint64_t warned = 0;     // cases run with a run warning (crush beyond a length)
+  std::string first_warning;  // "case ID: ..." of one of them
   uint64_t finished = 0;   // status finished (this run or earlier)
   uint64_t diverged = 0;
   uint64_t invalid = 0;

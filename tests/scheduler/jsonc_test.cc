@@ -37,7 +37,7 @@ TEST_CASE("a key given twice in one object is an error naming the second one", "
                "f.json:/b/c: duplicate key \"c\" (given twice in one object)");
 }
 
-TEST_CASE("control characters in strings and keys are refused; free text may hold line breaks", "[jsonc]") {
+TEST_CASE("control characters in strings and keys are refused, but free text may hold line breaks", "[jsonc]") {
   CHECK(ErrorOf(R"({"masses": [{"id": "fl\u0000or"}]})") ==
         "f.json:/masses/0/id: string holds the control character U+0000 (NUL) at byte 2");
   CHECK(ErrorOf(R"({"a\u0007b": 1})") == "f.json:/a\\u0007b: key holds the control character U+0007 at byte 1");
@@ -58,7 +58,7 @@ TEST_CASE("nesting deeper than 100 levels is refused before anything walks the d
   CHECK(ErrorOf(std::string(99, '[') + std::string(99, ']')).empty());
 }
 
-TEST_CASE("syntax errors keep their line and column; comments are still allowed", "[jsonc]") {
+TEST_CASE("syntax errors keep their line and column, and comments are still allowed", "[jsonc]") {
   try {
     ParseJsonc("{\n  \"a\": 1,\n  }", "f.json");
     FAIL("no error");

@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 #include <string>
 
+#include "engine/compile_warnings.h"
+#include "engine/simulation.h"
 #include "scheduler/jsonc.h"
 
 namespace openkrash {
@@ -74,13 +76,25 @@ TEST_CASE("a negative initial height warns that the model starts inside the grou
   CHECK(HasWarning(m, "/initial/height = -0.05 m: the lowest spring tip starts 0.05 m inside the ground"));
 }
 
-TEST_CASE("a crush curve that runs beyond its spring's length warns; one within it does not", "[model_loader]") {
-  CHECK(!HasWarning(Compile(Model("b", "0", "0.3")), "beyond the spring's length"));
+TEST_CASE("a run that crushes a spring beyond its length warns, and a curve that goes on past it does not",
+          "[model_loader]") {
+  // m = 100 kg at 6 m/s on a 5e4 N plateau from 0.01 m: the crush stops
+  // near (m v^2/2 + F dy/2) / (F - m g) = 0.0459 m (dy = 0.01 m).
   const openkrash::Model m = Compile(Model("b", "0", "0.35"));
-  CHECK(HasWarning(m, "/springs/0: spring \"s\": its crush curve \"pad\" runs to 0.35 m, beyond the spring's "
-                      "length 0.3 m"));
-  // Warnings never stop a model: it compiled, and it runs.
-  CHECK(m.nspring == 1);
+  CHECK(m.warnings.empty());  // the curve runs to 0.35 m > 0.3 m: fine
+  std::vector<std::pair<std::string, double>> metrics = {{"springs/s/max_crush", 0.0459}};
+  CHECK(CrushBeyondLength(m, metrics).empty());
+  metrics[0].second = 0.31;
+  const std::vector<std::string> w = CrushBeyondLength(m, metrics);
+  REQUIRE(w.size() == 1);
+  CHECK(w[0] == "spring \"s\" crushed 0.31 m, more than its length 0.3 m: its attachment went through the ground plane");
+  // And from a run: a mass of 2000 kg at 6 m/s needs 0.72 m of that plateau.
+  std::string heavy = Model("b", "0", "0.35");
+  heavy.replace(heavy.find("\"mass\": 100"), std::string("\"mass\": 100").size(), "\"mass\": 2000");
+  heavy.replace(heavy.find("\"t_end\": 0.01"), std::string("\"t_end\": 0.01").size(), "\"t_end\": 0.5");
+  const openkrash::Model hm = Compile(heavy);
+  const RunSummary s = RunSimulation(hm, nullptr, nullptr);
+  CHECK(CrushBeyondLength(hm, s.FlatMetrics()).size() == 1);
 }
 
 }  // namespace

@@ -30,10 +30,16 @@ TEST_CASE("SIGINT and SIGTERM stop a run with exit 130 and leave no file and no 
     const fs::path out = dir / "a.h5";
     const fs::path log = dir / "log.txt";
     const pid_t pid = Spawn({"run", model, "-o", out.string()}, log);
-    // Wait until it runs (the estimate line is printed before the first step).
-    for (int i = 0; i < 500 && ReadAll(log).find("estimate") == std::string::npos; ++i)
+    // Part-way: the series of this long run stream into the temporary,
+    // which has grown past 1 MB.
+    auto temp_size = [&] {
+      for (const auto& e : fs::directory_iterator(dir))
+        if (h5::IsAtomicTempName(e.path().filename().string())) return fs::file_size(e.path());
+      return std::uintmax_t{0};
+    };
+    for (int i = 0; i < 3000 && temp_size() < (1u << 20); ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    CHECK(temp_size() >= (1u << 20));
     ::kill(pid, sig);
     CHECK(WaitExit(pid) == 130);
     CHECK(ReadAll(log).find("interrupted at t = ") != std::string::npos);
@@ -45,7 +51,7 @@ TEST_CASE("SIGINT and SIGTERM stop a run with exit 130 and leave no file and no 
   }
 }
 
-TEST_CASE("-o naming the model file is refused and the model is left as it was", "[run][input]") {
+TEST_CASE("a run refuses an -o that names its own model file and leaves the model as it was", "[run][input]") {
   const fs::path dir = Scratch("self");
   const std::string model = (dir / "m.json").string();
   fs::copy_file(std::string(OPENKRASH_SOURCE_DIR) + "/cases/drop-linear.json", model);

@@ -163,7 +163,7 @@ TEST_CASE("a failure that says nothing about the case (I/O error) is run again b
   CheckEveryCaseOnce(dir / "out");
 }
 
-TEST_CASE("out of memory and I/O failures are transient; other exceptions are not", "[sweep][retry]") {
+TEST_CASE("out of memory and I/O failures are transient, other exceptions are not", "[sweep][retry]") {
   CHECK(IsTransientFailure(std::bad_alloc()));
   CHECK(IsTransientFailure(std::system_error(std::make_error_code(std::errc::no_space_on_device), "write")));
   CHECK(IsTransientFailure(h5::Error("h5: cannot write")));
@@ -211,7 +211,7 @@ TEST_CASE("a second sweep on a directory in use stops at once with exit 2 and sa
   CHECK(Run({"sweep", sweep, "-o", out.string(), "--no-progress"}, log) == 0);
 }
 
-TEST_CASE("shards of a sweep share a directory; a whole sweep or the same shard twice does not", "[sweep][lock]") {
+TEST_CASE("shards of a sweep share a directory, but a whole sweep or the same shard twice does not", "[sweep][lock]") {
   const fs::path dir = Scratch("lock_shards");
   const std::string d = dir.string();
   DirLock a = DirLock::Acquire(d, DirLock::Mode::kShard, "0-of-2", "openkrash sweep s.json --shard 0/2");
