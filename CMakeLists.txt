@@ -16,6 +16,22 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(OPENKRASH_BUILD_TESTS "Build tests" ON)
 option(OPENKRASH_BUILD_BENCH "Build benchmarks" ON)
+# scripts/sanitize.sh: the whole test suite under AddressSanitizer and
+# UndefinedBehaviorSanitizer (any undefined behaviour aborts the test).
+option(OPENKRASH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# scripts/fuzz.sh: libFuzzer targets in fuzz/ (clang); the libraries get
+# libFuzzer's coverage instrumentation.
+option(OPENKRASH_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(OPENKRASH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(OPENKRASH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "OPENKRASH_FUZZ needs clang (CXX=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
@@ -78,6 +94,9 @@ target_link_libraries(openkrash PRIVATE openkrash_sched openkrash_service CLI11:
 if(OPENKRASH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(OPENKRASH_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(OPENKRASH_BUILD_BENCH)
   find_package(benchmark QUIET)

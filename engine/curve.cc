@@ -60,6 +60,13 @@ std::string CurveIssue::ToString() const {
 
 // --- Validation -----------------------------------------------------------
 
+// Loads, deflections and parameters beyond this overflow the curve's own
+// arithmetic (areas F d, energies F^2 / k: 1e224 gave an integral of
+// inf - inf = NaN, found by fuzz/fuzz_curve.cc); no unit system needs more.
+constexpr double kMaxCurveMagnitude = 1e150;
+constexpr const char* kMagnitudeMessage =
+    "must be within +-1e150 (products of loads and deflections must stay finite)";
+
 std::vector<CurveIssue> ValidateCurvePoints(std::span<const CurvePoint> points,
                                             CurveKind kind,
                                             std::string_view base) {
@@ -74,11 +81,17 @@ std::vector<CurveIssue> ValidateCurvePoints(std::span<const CurvePoint> points,
     if (!std::isfinite(points[i].d)) {
       issues.push_back({PointPath(base, i, 0), "deflection must be finite"});
       all_finite = false;
+    } else if (!(std::fabs(points[i].d) <= kMaxCurveMagnitude)) {
+      issues.push_back({PointPath(base, i, 0), kMagnitudeMessage});
+      all_finite = false;
     }
     if (!std::isfinite(points[i].f)) {
       issues.push_back({PointPath(base, i, 1), kind == CurveKind::kKr
                                                    ? "KR must be finite"
                                                    : "load must be finite"});
+      all_finite = false;
+    } else if (!(std::fabs(points[i].f) <= kMaxCurveMagnitude)) {
+      issues.push_back({PointPath(base, i, 1), kMagnitudeMessage});
       all_finite = false;
     }
   }
@@ -584,6 +597,8 @@ std::vector<CurveIssue> ValidateStandardCurve(std::string_view name,
                                        expected + ")"});
     } else if (!std::isfinite(value)) {
       issues.push_back({path(key), "must be finite"});
+    } else if (!(std::fabs(value) <= kMaxCurveMagnitude)) {
+      issues.push_back({path(key), kMagnitudeMessage});
     }
   }
   for (const auto& p : spec->params) {

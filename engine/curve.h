@@ -76,7 +76,8 @@ struct CurveIssue {
   std::string ToString() const;
 };
 
-// Every problem of a table, in point order. Empty means the table is usable
+// Every problem of a table, in point order. Every number must be finite
+// and within +-1e150 (so that areas and energies stay finite). Empty means the table is usable
 // by Curve::FromPoints (kLoadDeflection), FromKrTable (kKr) or
 // FromPointsAsGiven (kCrush).
 // `base` is the pointer of the points array relative to the curve object.

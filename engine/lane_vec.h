@@ -126,6 +126,16 @@ OPENKRASH_LANE_INLINE void StoreSoa(double* a, int i, const T& v) {
   }
 }
 
+// Two-register shuffle with constant lane indices (0-3 from a, 4-7 from b):
+// GCC spells it __builtin_shuffle with a mask vector, clang (the fuzzing and
+// sanitizer builds, scripts/fuzz.sh) __builtin_shufflevector. The same
+// instruction either way.
+#if defined(__clang__)
+#define OPENKRASH_SHUFFLE4(a, b, i0, i1, i2, i3) __builtin_shufflevector(a, b, i0, i1, i2, i3)
+#else
+#define OPENKRASH_SHUFFLE4(a, b, i0, i1, i2, i3) __builtin_shuffle(a, b, M4{i0, i1, i2, i3})
+#endif
+
 namespace internal {
 OPENKRASH_LANE_INLINE D4 Load4(const double* p) {
   D4 v;
@@ -156,11 +166,11 @@ OPENKRASH_LANE_INLINE V3<T> LoadAos3(const double* a, int i) {
     const double* p = a + 3 * i;
     const D4 r0 = Load4(p), r1 = Load4(p + 4), r2 = Load4(p + 8);
     // r0 = x0 y0 z0 x1, r1 = y1 z1 x2 y2, r2 = z2 x3 y3 z3
-    const D4 tx = __builtin_shuffle(r0, r1, M4{0, 3, 6, 7});  // x0 x1 x2 .
-    const D4 ty = __builtin_shuffle(r0, r1, M4{1, 4, 7, 0});  // y0 y1 y2 .
-    const D4 tz = __builtin_shuffle(r0, r1, M4{2, 5, 0, 0});  // z0 z1 . .
-    return {__builtin_shuffle(tx, r2, M4{0, 1, 2, 5}), __builtin_shuffle(ty, r2, M4{0, 1, 2, 6}),
-            __builtin_shuffle(tz, r2, M4{0, 1, 4, 7})};
+    const D4 tx = OPENKRASH_SHUFFLE4(r0, r1, 0, 3, 6, 7);  // x0 x1 x2 .
+    const D4 ty = OPENKRASH_SHUFFLE4(r0, r1, 1, 4, 7, 0);  // y0 y1 y2 .
+    const D4 tz = OPENKRASH_SHUFFLE4(r0, r1, 2, 5, 0, 0);  // z0 z1 . .
+    return {OPENKRASH_SHUFFLE4(tx, r2, 0, 1, 2, 5), OPENKRASH_SHUFFLE4(ty, r2, 0, 1, 2, 6),
+            OPENKRASH_SHUFFLE4(tz, r2, 0, 1, 4, 7)};
   } else {
     return {internal::Strided<T, 3>(a, i, 0), internal::Strided<T, 3>(a, i, 1),
             internal::Strided<T, 3>(a, i, 2)};
@@ -171,12 +181,12 @@ OPENKRASH_LANE_INLINE void StoreAos3(double* a, int i, const V3<T>& v) {
   using internal::Store4;
   if constexpr (kT && Width<T>::value > 1) {
     double* p = a + 3 * i;
-    const D4 xy01 = __builtin_shuffle(v.x, v.y, M4{0, 4, 1, 5});  // x0 y0 x1 y1
-    const D4 yz12 = __builtin_shuffle(v.y, v.z, M4{1, 5, 2, 6});  // y1 z1 y2 z2
-    const D4 xy33 = __builtin_shuffle(v.x, v.y, M4{3, 7, 3, 7});  // x3 y3 x3 y3
-    Store4(p, __builtin_shuffle(xy01, v.z, M4{0, 1, 4, 2}));      // x0 y0 z0 x1
-    Store4(p + 4, __builtin_shuffle(yz12, v.x, M4{0, 1, 6, 2}));  // y1 z1 x2 y2
-    Store4(p + 8, __builtin_shuffle(xy33, v.z, M4{6, 0, 1, 7}));  // z2 x3 y3 z3
+    const D4 xy01 = OPENKRASH_SHUFFLE4(v.x, v.y, 0, 4, 1, 5);  // x0 y0 x1 y1
+    const D4 yz12 = OPENKRASH_SHUFFLE4(v.y, v.z, 1, 5, 2, 6);  // y1 z1 y2 z2
+    const D4 xy33 = OPENKRASH_SHUFFLE4(v.x, v.y, 3, 7, 3, 7);  // x3 y3 x3 y3
+    Store4(p, OPENKRASH_SHUFFLE4(xy01, v.z, 0, 1, 4, 2));      // x0 y0 z0 x1
+    Store4(p + 4, OPENKRASH_SHUFFLE4(yz12, v.x, 0, 1, 6, 2));  // y1 z1 x2 y2
+    Store4(p + 8, OPENKRASH_SHUFFLE4(xy33, v.z, 6, 0, 1, 7));  // z2 x3 y3 z3
   } else {
     internal::PutStrided<3>(a, i, 0, v.x);
     internal::PutStrided<3>(a, i, 1, v.y);
@@ -190,14 +200,14 @@ OPENKRASH_LANE_INLINE void LoadAos4(const double* a, int i, T (&c)[4]) {
   if constexpr (kT && Width<T>::value > 1) {
     const double* p = a + 4 * i;
     const D4 r0 = Load4(p), r1 = Load4(p + 4), r2 = Load4(p + 8), r3 = Load4(p + 12);
-    const D4 t0 = __builtin_shuffle(r0, r1, M4{0, 4, 2, 6});
-    const D4 t1 = __builtin_shuffle(r0, r1, M4{1, 5, 3, 7});
-    const D4 t2 = __builtin_shuffle(r2, r3, M4{0, 4, 2, 6});
-    const D4 t3 = __builtin_shuffle(r2, r3, M4{1, 5, 3, 7});
-    c[0] = __builtin_shuffle(t0, t2, M4{0, 1, 4, 5});
-    c[1] = __builtin_shuffle(t1, t3, M4{0, 1, 4, 5});
-    c[2] = __builtin_shuffle(t0, t2, M4{2, 3, 6, 7});
-    c[3] = __builtin_shuffle(t1, t3, M4{2, 3, 6, 7});
+    const D4 t0 = OPENKRASH_SHUFFLE4(r0, r1, 0, 4, 2, 6);
+    const D4 t1 = OPENKRASH_SHUFFLE4(r0, r1, 1, 5, 3, 7);
+    const D4 t2 = OPENKRASH_SHUFFLE4(r2, r3, 0, 4, 2, 6);
+    const D4 t3 = OPENKRASH_SHUFFLE4(r2, r3, 1, 5, 3, 7);
+    c[0] = OPENKRASH_SHUFFLE4(t0, t2, 0, 1, 4, 5);
+    c[1] = OPENKRASH_SHUFFLE4(t1, t3, 0, 1, 4, 5);
+    c[2] = OPENKRASH_SHUFFLE4(t0, t2, 2, 3, 6, 7);
+    c[3] = OPENKRASH_SHUFFLE4(t1, t3, 2, 3, 6, 7);
   } else {
     for (int k = 0; k < 4; ++k) c[k] = internal::Strided<T, 4>(a, i, k);
   }
@@ -207,14 +217,14 @@ OPENKRASH_LANE_INLINE void StoreAos4(double* a, int i, const T (&c)[4]) {
   using internal::Store4;
   if constexpr (kT && Width<T>::value > 1) {
     double* p = a + 4 * i;
-    const D4 t0 = __builtin_shuffle(c[0], c[1], M4{0, 4, 2, 6});
-    const D4 t1 = __builtin_shuffle(c[0], c[1], M4{1, 5, 3, 7});
-    const D4 t2 = __builtin_shuffle(c[2], c[3], M4{0, 4, 2, 6});
-    const D4 t3 = __builtin_shuffle(c[2], c[3], M4{1, 5, 3, 7});
-    Store4(p, __builtin_shuffle(t0, t2, M4{0, 1, 4, 5}));
-    Store4(p + 4, __builtin_shuffle(t1, t3, M4{0, 1, 4, 5}));
-    Store4(p + 8, __builtin_shuffle(t0, t2, M4{2, 3, 6, 7}));
-    Store4(p + 12, __builtin_shuffle(t1, t3, M4{2, 3, 6, 7}));
+    const D4 t0 = OPENKRASH_SHUFFLE4(c[0], c[1], 0, 4, 2, 6);
+    const D4 t1 = OPENKRASH_SHUFFLE4(c[0], c[1], 1, 5, 3, 7);
+    const D4 t2 = OPENKRASH_SHUFFLE4(c[2], c[3], 0, 4, 2, 6);
+    const D4 t3 = OPENKRASH_SHUFFLE4(c[2], c[3], 1, 5, 3, 7);
+    Store4(p, OPENKRASH_SHUFFLE4(t0, t2, 0, 1, 4, 5));
+    Store4(p + 4, OPENKRASH_SHUFFLE4(t1, t3, 0, 1, 4, 5));
+    Store4(p + 8, OPENKRASH_SHUFFLE4(t0, t2, 2, 3, 6, 7));
+    Store4(p + 12, OPENKRASH_SHUFFLE4(t1, t3, 2, 3, 6, 7));
   } else {
     for (int k = 0; k < 4; ++k) internal::PutStrided<4>(a, i, k, c[k]);
   }

@@ -244,6 +244,23 @@ TEST_CASE("point validation names the index of every bad point", "[curve]") {
   }
 }
 
+TEST_CASE("numbers beyond 1e150 are refused, so that a curve's areas and energies stay finite", "[curve]") {
+  // The fuzzer's crush_plateau of k = 3.7e5, F_plateau = 6.2e229, ...:
+  // its integral at d = 0 was inf - inf = NaN.
+  const CurvePoint p[] = {{0.0, 0.0}, {1e224, 5e229}};
+  CHECK(HasIssue(ValidateCurvePoints(p, CurveKind::kLoadDeflection), "/points/1/0", "within +-1e150"));
+  CHECK(HasIssue(ValidateCurvePoints(p, CurveKind::kLoadDeflection), "/points/1/1", "within +-1e150"));
+  CHECK(HasIssue(ValidateStandardCurve("elastic_plastic", {{"k", 1.0}, {"Fy", 6.2e229}}), "/params/Fy",
+                 "within +-1e150"));
+  // At the bound every number of the curve is finite.
+  const CurvePoint big[] = {{0.0, 0.0}, {1e150, 1e150}};
+  REQUIRE(ValidateCurvePoints(big, CurveKind::kLoadDeflection).empty());
+  const Curve c = Curve::FromPoints(big);
+  CHECK(std::isfinite(c.Integral(0.0)));
+  CHECK(std::isfinite(c.Integral(1e150)));
+  CHECK(std::isfinite(c.Integral(-1e150)));
+}
+
 TEST_CASE("standard-curve validation names the bad parameter", "[curve]") {
   auto issues = ValidateStandardCurve("bilinear", {{"k", -1.0}, {"Fy", 1.0}});
   CHECK(HasIssue(issues, "/params/k", "must be > 0, got -1"));

@@ -1,0 +1,7 @@
+// libFuzzer entry point of the curve target (fuzz/fuzz_targets.h).
+#include "fuzz/fuzz_targets.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  openkrash::fuzz::FuzzCurve(data, size);
+  return 0;
+}
