@@ -60,12 +60,23 @@ std::string CurveIssue::ToString() const {
 
 // --- Validation -----------------------------------------------------------
 
-// Loads, deflections and parameters beyond this overflow the curve's own
-// arithmetic (areas F d, energies F^2 / k: 1e224 gave an integral of
-// inf - inf = NaN, found by fuzz/fuzz_curve.cc); no unit system needs more.
-constexpr double kMaxCurveMagnitude = 1e150;
+// Loads, deflections and parameters are 0 or of a magnitude in
+// [1e-50, 1e50]: beyond, the curve's own arithmetic overflows (areas F d,
+// slopes dF / dd, the deflection where a slope reaches a load). The fuzzer
+// found both ends (fuzz/README.md): loads of 6e229 integrated to
+// inf - inf = NaN, a tension_only k of 2.4e-314 reached a load only at
+// u = inf. With these bounds every slope is within 1e100, every load and
+// area within 4x the curve's extent stays below 1e201. No unit system of a
+// structure comes near them.
+constexpr double kMinCurveMagnitude = 1e-50;
+constexpr double kMaxCurveMagnitude = 1e50;
 constexpr const char* kMagnitudeMessage =
-    "must be within +-1e150 (products of loads and deflections must stay finite)";
+    "must be 0 or of a magnitude within 1e-50 to 1e50 (the curve's arithmetic must stay finite)";
+
+bool MagnitudeOk(double v) {
+  const double a = std::fabs(v);
+  return a == 0.0 || (a >= kMinCurveMagnitude && a <= kMaxCurveMagnitude);
+}
 
 std::vector<CurveIssue> ValidateCurvePoints(std::span<const CurvePoint> points,
                                             CurveKind kind,
@@ -81,7 +92,7 @@ std::vector<CurveIssue> ValidateCurvePoints(std::span<const CurvePoint> points,
     if (!std::isfinite(points[i].d)) {
       issues.push_back({PointPath(base, i, 0), "deflection must be finite"});
       all_finite = false;
-    } else if (!(std::fabs(points[i].d) <= kMaxCurveMagnitude)) {
+    } else if (!MagnitudeOk(points[i].d)) {
       issues.push_back({PointPath(base, i, 0), kMagnitudeMessage});
       all_finite = false;
     }
@@ -90,7 +101,7 @@ std::vector<CurveIssue> ValidateCurvePoints(std::span<const CurvePoint> points,
                                                    ? "KR must be finite"
                                                    : "load must be finite"});
       all_finite = false;
-    } else if (!(std::fabs(points[i].f) <= kMaxCurveMagnitude)) {
+    } else if (!MagnitudeOk(points[i].f)) {
       issues.push_back({PointPath(base, i, 1), kMagnitudeMessage});
       all_finite = false;
     }
@@ -597,7 +608,7 @@ std::vector<CurveIssue> ValidateStandardCurve(std::string_view name,
                                        expected + ")"});
     } else if (!std::isfinite(value)) {
       issues.push_back({path(key), "must be finite"});
-    } else if (!(std::fabs(value) <= kMaxCurveMagnitude)) {
+    } else if (!MagnitudeOk(value)) {
       issues.push_back({path(key), kMagnitudeMessage});
     }
   }

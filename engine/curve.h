@@ -76,8 +76,9 @@ struct CurveIssue {
   std::string ToString() const;
 };
 
-// Every problem of a table, in point order. Every number must be finite
-// and within +-1e150 (so that areas and energies stay finite). Empty means the table is usable
+// Every problem of a table, in point order. Every number must be 0 or of
+// a magnitude within 1e-50 to 1e50 (so that slopes, areas and the points
+// where a slope reaches a load stay finite); standard-curve parameters too. Empty means the table is usable
 // by Curve::FromPoints (kLoadDeflection), FromKrTable (kKr) or
 // FromPointsAsGiven (kCrush).
 // `base` is the pointer of the points array relative to the curve object.

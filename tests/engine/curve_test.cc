@@ -244,21 +244,35 @@ TEST_CASE("point validation names the index of every bad point", "[curve]") {
   }
 }
 
-TEST_CASE("numbers beyond 1e150 are refused, so that a curve's areas and energies stay finite", "[curve]") {
-  // The fuzzer's crush_plateau of k = 3.7e5, F_plateau = 6.2e229, ...:
-  // its integral at d = 0 was inf - inf = NaN.
+TEST_CASE("numbers of a magnitude beyond 1e50 or below 1e-50 are refused, so a curve's arithmetic stays finite",
+          "[curve]") {
+  // The fuzzer's findings (fuzz/README.md): a crush_plateau with loads of
+  // 6e229 integrated to inf - inf = NaN at d = 0; a tension_only k of
+  // 2.4e-314 reached a load of 0.05 only at u = inf.
   const CurvePoint p[] = {{0.0, 0.0}, {1e224, 5e229}};
-  CHECK(HasIssue(ValidateCurvePoints(p, CurveKind::kLoadDeflection), "/points/1/0", "within +-1e150"));
-  CHECK(HasIssue(ValidateCurvePoints(p, CurveKind::kLoadDeflection), "/points/1/1", "within +-1e150"));
+  CHECK(HasIssue(ValidateCurvePoints(p, CurveKind::kLoadDeflection), "/points/1/0", "within 1e-50 to 1e50"));
+  CHECK(HasIssue(ValidateCurvePoints(p, CurveKind::kLoadDeflection), "/points/1/1", "within 1e-50 to 1e50"));
   CHECK(HasIssue(ValidateStandardCurve("elastic_plastic", {{"k", 1.0}, {"Fy", 6.2e229}}), "/params/Fy",
-                 "within +-1e150"));
-  // At the bound every number of the curve is finite.
-  const CurvePoint big[] = {{0.0, 0.0}, {1e150, 1e150}};
-  REQUIRE(ValidateCurvePoints(big, CurveKind::kLoadDeflection).empty());
-  const Curve c = Curve::FromPoints(big);
-  CHECK(std::isfinite(c.Integral(0.0)));
-  CHECK(std::isfinite(c.Integral(1e150)));
-  CHECK(std::isfinite(c.Integral(-1e150)));
+                 "within 1e-50 to 1e50"));
+  CHECK(HasIssue(ValidateStandardCurve("tension_only", {{"k", 2.4303147067890518e-314}}), "/params/k",
+                 "within 1e-50 to 1e50"));
+  const CurvePoint tiny[] = {{0.0, 0.0}, {1e-60, 1.0}};
+  CHECK(HasIssue(ValidateCurvePoints(tiny, CurveKind::kLoadDeflection), "/points/1/0", "within 1e-50 to 1e50"));
+  // At the bounds, loads, slopes, integrals and reaches are finite out to
+  // four times the curve's extent.
+  const CurvePoint steep[] = {{0.0, 0.0}, {1e-50, 1e50}, {1e50, 1e50}};
+  REQUIRE(ValidateCurvePoints(steep, CurveKind::kLoadDeflection).empty());
+  const Curve c = Curve::FromPoints(steep);
+  for (double d : {0.0, 1e-50, 1.0, 1e50, 4e50, -4e50}) {
+    INFO(d);
+    CHECK(std::isfinite(c.Load(d)));
+    CHECK(std::isfinite(c.Integral(d)));
+    CHECK(std::isfinite(c.Slope(d, +1)));
+  }
+  const Curve soft = TensionOnlyCurve(1e-50);
+  const Curve::Reach r = soft.FirstReach(0.0, 1e50, +1);
+  CHECK(std::isfinite(r.u));
+  CHECK(std::isfinite(r.f));
 }
 
 TEST_CASE("standard-curve validation names the bad parameter", "[curve]") {
