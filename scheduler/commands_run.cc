@@ -55,9 +55,9 @@ class CommitUnlessInterrupted : public OutputSink {
   explicit CommitUnlessInterrupted(H5RunWriter* inner) : inner_(inner) {}
   void Begin(const Model& m, const std::vector<ChannelInfo>& channels) override { inner_->Begin(m, channels); }
   void Write(const double* row) override { inner_->Write(row); }
-  void WriteArray(const std::string& path, const std::vector<double>& data, int width, const std::string& units,
-                  const std::string& description) override {
-    inner_->WriteArray(path, data, width, units, description);
+  bool wants_rows() const override { return inner_->wants_rows(); }
+  void WriteArray(const ChannelInfo& channel, const std::vector<double>& data) override {
+    inner_->WriteArray(channel, data);
   }
   void End(const Model& m, const RunSummary& s) override {
     if (s.status != RunStatus::kInterrupted) inner_->End(m, s);

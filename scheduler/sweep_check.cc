@@ -46,12 +46,10 @@ std::string Nearest(const std::string& name, const std::set<std::string>& known)
 std::set<std::string> SummaryMetricNames(const Model& model) {
   const std::atomic<bool> stop{true};
   const RunSummary s = RunSimulation(model, nullptr, &stop);
+  // Every metric by its one name (engine/metrics.h tables): a run stopped
+  // before its first step still lists them all, NaN where undefined.
   std::set<std::string> names;
-  for (const auto& [name, v] : s.metrics) names.insert(SummaryAttributeName(name));
-  // Reported only when a beam ruptures (simulation.cc RecordRuptures).
-  names.insert("first_rupture_t");
-  for (const std::string& id : model.beam_id)
-    names.insert(SummaryAttributeName("beams/" + PathName(id) + "/ruptured_at"));
+  for (const auto& [name, v] : s.FlatMetrics()) names.insert(name);
   return names;
 }
 
@@ -79,9 +77,8 @@ Model CheckSweepAgainstModel(const SweepSpec& spec, const SweepPlan& plan) {
   const std::set<std::string> known = SummaryMetricNames(*model);
   Diagnostics d;
   for (const MetricLimit& m : spec.criteria.metrics) {
-    const std::string dotted = DottedMetricName(m.metric);
-    if (known.count(dotted)) continue;
-    const std::string near = Nearest(dotted, known);
+    if (known.count(m.metric)) continue;
+    const std::string near = Nearest(m.metric, known);
     d.Error(m.path + "/metric", "\"" + m.metric + "\" is no metric of the model's summary" +
                                     (near.empty() ? "" : " (did you mean \"" + near + "\"?)") +
                                     "; `openkrash run MODEL` prints them all");

@@ -133,7 +133,10 @@ RunWriterOptions CaseWriterOptions(const Model& model, const SweepPlan& plan, co
       CaseResult f;
       f.id = pc.id;
       f.status = kCaseError;
-      f.message = "cannot write the run file: " + error;
+      // The disk, a quota or a file-size limit: nothing about the case, so
+      // the next sweep runs it again (README "Resuming and case identity").
+      f.transient = true;
+      f.message = "I/O error: cannot write the run file: " + error;
       spdlog::error("sweep: case {}: {}", pc.id, f.message);
       try {
         RecordFailure(dir, plan, pc, f);

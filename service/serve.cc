@@ -9,12 +9,14 @@
 #include <sstream>
 #include <thread>
 
-#include <httplib.h>
 #include <spdlog/spdlog.h>
 
 #include "engine/diagnostics.h"
 #include "openkrash/version.h"
 #include "scheduler/case_pool.h"
+// After Eigen (through case_pool.h): httplib brings <resolv.h>, whose
+// `#define _res` breaks Eigen's parameters of that name.
+#include <httplib.h>
 #include "service/queue.h"
 #include "service/routes.h"
 #include "service/store.h"

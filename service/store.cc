@@ -90,7 +90,13 @@ bool IsValidSweepId(const std::string& id) {
          });
 }
 
-bool IsValidCaseId(const std::string& id) { return !id.empty() && id.size() <= 64 && AllOf(id, IdChar); }
+// Case ids as the sweep makes them (scheduler/case_id.h: a label of
+// letters, digits and "._+-", then '-' and 16 hex digits; older directories
+// c + 12 digits). A leading '.' is refused, so "." and ".." never name one.
+bool IsValidCaseId(const std::string& id) {
+  return !id.empty() && id.size() <= 128 && id[0] != '.' &&
+         AllOf(id, [](char c) { return NameChar(c) || c == '+'; });
+}
 
 bool IsValidModelName(const std::string& name) {
   return !name.empty() && name.size() <= 128 && IdChar(name[0]) && AllOf(name, NameChar) &&

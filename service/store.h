@@ -57,7 +57,7 @@ struct SweepState {
 };
 
 bool IsValidSweepId(const std::string& id);    // s000001
-bool IsValidCaseId(const std::string& id);     // [A-Za-z0-9_-]{1,64}
+bool IsValidCaseId(const std::string& id);     // [A-Za-z0-9._+-]{1,128}, no leading '.'
 bool IsValidModelName(const std::string& name);  // [A-Za-z0-9][A-Za-z0-9_.-]*, no "..", <= 128
 
 // "2026-12-17T18:30:01Z".

@@ -12,6 +12,7 @@
 #include "scheduler/impact_conditions.h"
 #include "scheduler/jsonc.h"
 #include "scheduler/model_loader.h"
+#include "scheduler/sweep_check.h"
 #include "scheduler/sweep_runner.h"
 #include "scheduler/sweep_spec.h"
 #include "service/api_error.h"
@@ -219,22 +220,12 @@ StagedSweep StageSubmission(const SweepStore& store, const std::string& body, co
   } catch (const InputError& e) {
     ThrowInput(422, e, e.file() == model_path ? model_display : sweep_display);
   }
+  // The same checks as `openkrash sweep` before it makes a directory: the
+  // base model (or its first case) compiles, every criterion's metric exists.
   try {
-    (void)CompileModelJson(plan->base_model, model_display.file, plan->model_text);
-  } catch (const InputError& base_error) {
-    bool first_case_compiles = false;
-    if (!plan->cases.empty()) {
-      json doc_case = plan->base_model;
-      Diagnostics d;
-      if (ApplyCaseParams(doc_case, plan->cases.front().params, &d)) {
-        try {
-          (void)CompileModelJson(doc_case, model_display.file, plan->model_text);
-          first_case_compiles = true;
-        } catch (const InputError&) {
-        }
-      }
-    }
-    if (!first_case_compiles) ThrowInput(422, base_error, model_display);
+    (void)CheckSweepAgainstModel(*spec, *plan);
+  } catch (const InputError& e) {
+    ThrowInput(422, e, e.file() == model_path ? model_display : sweep_display);
   }
   staged.dir = guard.Release();
   return staged;

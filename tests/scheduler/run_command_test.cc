@@ -30,16 +30,13 @@ TEST_CASE("SIGINT and SIGTERM stop a run with exit 130 and leave no file and no 
     const fs::path out = dir / "a.h5";
     const fs::path log = dir / "log.txt";
     const pid_t pid = Spawn({"run", model, "-o", out.string()}, log);
-    // Part-way: the series of this long run stream into the temporary,
-    // which has grown past 1 MB.
-    auto temp_size = [&] {
-      for (const auto& e : fs::directory_iterator(dir))
-        if (h5::IsAtomicTempName(e.path().filename().string())) return fs::file_size(e.path());
-      return std::uintmax_t{0};
-    };
-    for (int i = 0; i < 3000 && temp_size() < (1u << 20); ++i)
+    // Part-way: the run has printed its estimate and is stepping (20 s of
+    // model time take minutes). The file is built in memory and written at
+    // the end (docs/results-format.md), so no temporary exists yet.
+    for (int i = 0; i < 3000 && ReadAll(log).find("estimate") == std::string::npos; ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    CHECK(temp_size() >= (1u << 20));
+    REQUIRE(ReadAll(log).find("estimate") != std::string::npos);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
     ::kill(pid, sig);
     CHECK(WaitExit(pid) == 130);
     CHECK(ReadAll(log).find("interrupted at t = ") != std::string::npos);

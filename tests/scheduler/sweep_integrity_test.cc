@@ -35,7 +35,7 @@ std::string CopyModel(const fs::path& dir, const std::string& from = "", const s
 double PeakG(const fs::path& out, const std::string& id) {
   const std::optional<CaseResult> r = ReadCaseResult(out.string(), id);
   REQUIRE(r);
-  return r->Metric("masses.block.peak_accel_g", -1);
+  return r->Metric("masses/block/peak_accel_g", -1);
 }
 
 TEST_CASE("editing the model reruns every case of the sweep and moves the old results aside", "[sweep][identity]") {
@@ -245,7 +245,7 @@ TEST_CASE("a criterion naming no metric of the model is exit 2 at its path, with
   const fs::path log = dir / "log.txt";
   CHECK(Run({"sweep", sweep, "-o", (dir / "out").string(), "--no-progress"}, log) == 2);
   CHECK(ReadAll(log).find(sweep + ":/criteria/metrics/0/metric: \"masses/blok/peak_accel_g\" is no metric of the "
-                                  "model's summary (did you mean \"masses.block.peak_accel_g\"?)") !=
+                                  "model's summary (did you mean \"masses/block/peak_accel_g\"?)") !=
         std::string::npos);
   CHECK(!fs::exists(dir / "out"));
 }

@@ -114,7 +114,7 @@ TEST_CASE("a case handed to the result writer is reported finished, and a file t
   REQUIRE(f.size() == 1);
   CHECK(f[0].id == lost.id);
   CHECK(f[0].status == kCaseFinished);
-  CHECK(f[0].message.find("cannot write the run file") == 0);
+  CHECK(f[0].message.find("I/O error: cannot write the run file") == 0);
 }
 
 TEST_CASE("a case whose model does not compile is recorded as invalid and the others still run", "[sweep]") {
@@ -335,7 +335,7 @@ TEST_CASE("a scale: sweep of a crush curve moves the stopping crush as (m v^2/2 
     // Measured 6e-8 at both factors (dt = 1e-5 s over a 20-40 ms crush);
     // 1e-6 fails for a factor applied to the deflections too (the yield
     // point would move) or not at all (57.87 mm at both).
-    CHECK(res->Metric("springs.pad.max_crush", -1) == Approx(d_max).epsilon(1e-6));
+    CHECK(res->Metric("springs/pad/max_crush", -1) == Approx(d_max).epsilon(1e-6));
   }
 }
 

@@ -33,12 +33,18 @@ TEST_CASE("sweep ids are s and six digits, nothing else", "[service]") {
     CHECK_FALSE(IsValidSweepId(bad));
 }
 
-TEST_CASE("case ids are letters, digits, _ and - only: no dot, slash or NUL", "[service]") {
-  CHECK(IsValidCaseId("cb8bd8b7abe97"));
-  CHECK(IsValidCaseId("case_1-a"));
+TEST_CASE("case ids are letters, digits and ._+- as the sweep makes them, never a leading dot, slash or NUL",
+          "[service]") {
+  CHECK(IsValidCaseId("cb8bd8b7abe97"));  // a directory made before readable ids
+  CHECK(IsValidCaseId("v1_pad.stiffness2.5e5-b8bd8b7abe97dc88"));
+  CHECK(IsValidCaseId("v7_p-10_mu+0.3-3fa2c0d19b7e4a11"));
   CHECK_FALSE(IsValidCaseId(""));
-  CHECK_FALSE(IsValidCaseId(std::string(65, 'c')));
-  for (const char* bad : {"..", ".", "c.h5", "a/b", "a%2fb", "c\\d", "c d"}) CHECK_FALSE(IsValidCaseId(bad));
+  CHECK(IsValidCaseId(std::string(128, 'c')));
+  CHECK_FALSE(IsValidCaseId(std::string(129, 'c')));
+  for (const char* bad : {"..", ".", ".hidden", "a/b", "a%2fb", "c\\d", "c d", "a:b"}) {
+    INFO(bad);
+    CHECK_FALSE(IsValidCaseId(bad));
+  }
   CHECK_FALSE(IsValidCaseId(std::string("c\0d", 3)));
 }
 
