@@ -5,6 +5,7 @@
 #include "engine/channels.h"
 
 #include <array>
+#include <limits>
 
 #include "engine/beam.h"
 #include "engine/energy.h"
@@ -45,6 +46,16 @@ void BeamStress(const SampleContext& c, double* out) {
 template <double EnergyTotals::*F>
 void EnergyTotal(const SampleContext& c, double* out) {
   *out = c.mon.energy_last.*F;
+}
+
+// Models with oleo struts have the strut channels: one value per spring,
+// NaN for the crush springs.
+bool HasStruts(const Model& m) { return !m.gear.empty(); }
+template <double GearState::*F>
+void StrutValue(const SampleContext& c, double* out) {
+  for (int k = 0; k < c.model.nspring; ++k)
+    *out++ = c.model.spring_gear[k] >= 0 ? c.state.h.springs[k].gear.*F
+                                         : std::numeric_limits<double>::quiet_NaN();
 }
 
 constexpr Entity kM = Entity::kMass, kB = Entity::kBeam, kS = Entity::kSpring,
@@ -176,6 +187,29 @@ const ChannelDef kChannels[] = {
      [](const SampleContext& c, double* o) {
        for (const SpringState& sp : c.state.h.springs) *o++ = sp.friction_work;
      }},
+    // --- oleo struts (gear.h, docs/gear-and-aero.md): springs of type oleo ---
+    {"springs", "stroke", kS, k1, Q::kLength,
+     "strut stroke s (compression from fully extended); models with oleo struts only, NaN for "
+     "crush springs",
+     StrutValue<&GearState::stroke>, true, HasStruts},
+    {"springs", "stroke_rate", kS, k1, Q::kVelocity,
+     "strut stroke rate ds/dt, compression +; NaN for crush springs",
+     StrutValue<&GearState::stroke_rate>, true, HasStruts},
+    {"springs", "tire_deflection", kS, k1, Q::kLength,
+     "tire deflection below the strut (0 for a rigid wheel); NaN for crush springs",
+     StrutValue<&GearState::tire_deflection>, true, HasStruts},
+    {"springs", "gas_force", kS, k1, Q::kForce,
+     "strut gas spring load A_p (p - p_atm), compression +; NaN for crush springs",
+     StrutValue<&GearState::gas_force>, true, HasStruts},
+    {"springs", "orifice_force", kS, k1, Q::kForce,
+     "strut orifice damping load, along the stroke rate; NaN for crush springs",
+     StrutValue<&GearState::orifice_force>, true, HasStruts},
+    {"springs", "seal_force", kS, k1, Q::kForce,
+     "strut seal friction load, along the stroke rate; NaN for crush springs",
+     StrutValue<&GearState::seal_force>, true, HasStruts},
+    {"springs", "stop_force", kS, k1, Q::kForce,
+     "strut bottoming stop load beyond the full stroke; NaN for crush springs",
+     StrutValue<&GearState::stop_force>, true, HasStruts},
     // --- occupants, volumes ---
     {"occupants", "dri", kO, k1, Q::kOne,
      "spinal DRI = w^2 delta / g (w = 52.9 rad/s, zeta = 0.224), + = compression, at the "
@@ -325,7 +359,7 @@ std::vector<ChannelInfo> DescribeChannels(const Model& m) {
   int64_t offset = 1;  // row[0] is the time
   for (const ChannelDef& d : kChannels) {
     const int count = EntityCount(m, d.entity);
-    if (count == 0) continue;
+    if (count == 0 || (d.present && !d.present(m))) continue;
     ChannelInfo c;
     c.def = &d;
     c.path = std::string(d.group) + "/" + d.name;

@@ -101,6 +101,10 @@ struct ChannelDef {
   // NaN marks the entities that have no value (the file says so with a
   // _FillValue of NaN); every other channel is finite.
   bool nan_if_absent = false;
+  // nullptr: the channel is in every model that has its entity; else only
+  // in models for which it returns true (the strut channels: models with
+  // oleo struts).
+  bool (*present)(const Model& model) = nullptr;
 };
 
 std::span<const ChannelDef> ChannelTable();
@@ -120,7 +124,7 @@ struct ChannelInfo {
 };
 
 // The channels of `model`, in table order: every row whose entity the
-// model has (kNone always). The row is time (row[0]) then the sampled
+// model has (kNone always) and whose `present` holds. The row is time (row[0]) then the sampled
 // channels at their offsets.
 std::vector<ChannelInfo> DescribeChannels(const Model& model);
 int64_t ChannelRowWidth(const std::vector<ChannelInfo>& channels);

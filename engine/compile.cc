@@ -782,10 +782,14 @@ class Compiler {
       }
       if (!std::isfinite(ss.length) || ss.length < 0)
         Err(p + "/length", "must be >= 0, got " + Num(ss.length) + who);
-      if (ss.kind != "crush")
-        Err(p + "/kind", "spring kind \"" + ss.kind + "\" is not available (crush)" + who);
-      int curve = -1;
-      if (!ss.crush.empty() && ss.stiffness) {
+      int curve = -1, gear = -1;
+      double ku = 1;
+      if (ss.type == "oleo") {
+        gear = CompileOleo(ss, s, who);
+        if (gear >= 0) ku = OleoStickStiffness(m_.gear[gear]);
+      } else if (ss.type != "crush") {
+        Err(p + "/type", "unknown spring type \"" + ss.type + "\" (crush or oleo)" + who);
+      } else if (!ss.crush.empty() && ss.stiffness) {
         Err(p, "give either crush or stiffness, not both" + who);
       } else if (!ss.crush.empty()) {
         curve = BuildCurve(ss.crush, p + "/crush", CurveUse::kCrush, ss.stiffness.value_or(0));
@@ -798,9 +802,8 @@ class Compiler {
           curve = static_cast<int>(m_.curves.size()) - 1;
         }
       } else {
-        Err(p, "missing crush curve (or stiffness)" + who);
+        Err(p, "missing crush curve (or stiffness, or \"type\": \"oleo\")" + who);
       }
-      double ku = 1;
       if (curve >= 0) {
         ku = CrushDefaultUnloadSlope(m_.curves[curve]);
         if (ss.unload_stiffness) {
@@ -835,8 +838,153 @@ class Compiler {
       // Stick stiffness: as stiff as the spring itself, so the elastic slip
       // before sliding (μ N / k) is of the order of the elastic crush.
       m_.spring_k_stick.push_back(ku);
+      m_.spring_gear.push_back(gear);
     }
     if (m_.curves.empty()) m_.curves.push_back(Curve());
+  }
+
+  // Stick stiffness of a strut's ground friction: the tire's stiffest
+  // slope, or the gas spring's at full stroke for a rigid wheel.
+  double OleoStickStiffness(const OleoStrut& g) const {
+    if (g.tire >= 0) return std::max(m_.curves[g.tire].MaxSlopePositive(), 1e-300);
+    const double V = g.v0 - g.piston_area * g.stroke;
+    return g.n * g.piston_area * g.piston_area * g.p0 * std::pow(g.v0 / V, g.n) / V;
+  }
+
+  // An oleo strut (gear.h); returns its index in m_.gear or -1.
+  int CompileOleo(const SpringSpec& ss, int spring, const std::string& who) {
+    const std::string& p = ss.path;
+    if (!ss.crush.empty() || ss.stiffness || ss.unload_stiffness || ss.damping != 0)
+      Err(p, "an oleo strut takes no crush, stiffness, unload_stiffness or damping (its load "
+             "comes from gas, orifice, seal and tire)" + who);
+    if (m_.ground_soil_curve >= 0)
+      Err(p + "/type", "an oleo strut on soft ground (ground stiffness or soil_curve) is not "
+                       "available" + who);
+    if (!ss.oleo) {
+      Err(p, "missing the oleo strut's parameters" + who);
+      return -1;
+    }
+    const OleoSpec& o = *ss.oleo;
+    const UnitSystem& u = m_.units;
+    const size_t errors = d_.size();
+    OleoStrut g;
+    g.spring = spring;
+    auto need = [&](const std::optional<double>& v, const char* key, double* out) {
+      if (!v) {
+        Err(p + "/" + key, std::string("missing ") + key + who);
+      } else if (!std::isfinite(*v) || *v <= 0) {
+        Err(p + "/" + key, std::string("must be > 0, got ") + Num(*v) + who);
+      } else {
+        *out = *v;
+      }
+    };
+    auto opt = [&](const std::optional<double>& v, const char* key, double dflt, bool zero_ok,
+                   double* out) {
+      *out = dflt;
+      if (!v) return;
+      if (!std::isfinite(*v) || *v < 0 || (!zero_ok && *v == 0))
+        Err(p + "/" + key, std::string("must be ") + (zero_ok ? ">= 0" : "> 0") + ", got " +
+                               Num(*v) + who);
+      else
+        *out = *v;
+    };
+    need(o.piston_area, "piston_area", &g.piston_area);
+    need(o.p0, "p0", &g.p0);
+    need(o.v0, "v0", &g.v0);
+    need(o.stroke, "stroke", &g.stroke);
+    // Defaults in SI, converted: 1 atm outside, hydraulic oil (MIL-PRF-5606,
+    // 850 kg/m³), a polytropic exponent of 1.1, the seal friction smoothed
+    // over 1 mm/s (docs/gear-and-aero.md).
+    opt(o.n, "n", 1.1, false, &g.n);
+    opt(o.p_atm, "p_atm", 101325.0 * u.to_m * u.to_m / u.to_N, true, &g.p_atm);
+    opt(o.hydraulic_area, "hydraulic_area", g.piston_area, false, &g.hydraulic_area);
+    opt(o.oil_density, "oil_density", 850.0 * u.to_m * u.to_m * u.to_m / u.to_kg, false,
+        &g.oil_density);
+    opt(o.seal_friction, "seal_friction", 0.0, true, &g.seal_friction);
+    opt(o.seal_velocity, "seal_velocity", 1e-3 / u.to_m, false, &g.seal_velocity);
+    if (g.p0 > 0 && !(g.p0 > g.p_atm))
+      Err(p + "/p0", "p0 is the absolute gas pressure: it must exceed p_atm = " + Num(g.p_atm) +
+                         ", got " + Num(g.p0) + " (for a gauge pressure give p_atm 0)" + who);
+    if (g.v0 > 0 && g.piston_area > 0 && g.stroke > 0 && !(g.v0 > g.piston_area * g.stroke))
+      Err(p + "/v0", "the gas volume must stay > 0 at full stroke: v0 = " + Num(g.v0) +
+                         " <= piston_area * stroke = " + Num(g.piston_area * g.stroke) + who);
+    // Orifice: a constant area or a metering-pin table of stroke.
+    if (!o.has_orifice) {
+      Err(p + "/orifice", "missing orifice {cd, area or metering_pin}" + who);
+    } else {
+      const std::string& op = o.orifice_path;
+      if (!o.cd) Err(op + "/cd", "missing cd (discharge coefficient)" + who);
+      else if (!std::isfinite(*o.cd) || *o.cd <= 0 || *o.cd > 1)
+        Err(op + "/cd", "must be in (0, 1], got " + Num(*o.cd) + who);
+      else g.cd = *o.cd;
+      if (o.orifice_area && o.metering_pin) {
+        Err(op, "give either area or metering_pin, not both" + who);
+      } else if (o.orifice_area) {
+        if (!std::isfinite(*o.orifice_area) || *o.orifice_area <= 0)
+          Err(op + "/area", "must be > 0, got " + Num(*o.orifice_area) + who);
+        else g.orifice_area = *o.orifice_area;
+      } else if (o.metering_pin) {
+        const TablePoints& t = *o.metering_pin;
+        const std::string mp = op + "/metering_pin";
+        bool ok = !t.empty();
+        if (t.empty()) Err(mp, "needs at least one [stroke, area] point" + who);
+        for (size_t k = 0; k < t.size(); ++k) {
+          const std::string kp = mp + "/" + std::to_string(k);
+          if (!std::isfinite(t[k][0]) || t[k][0] < 0) {
+            Err(kp + "/0", "stroke must be >= 0, got " + Num(t[k][0]) + who);
+            ok = false;
+          } else if (k > 0 && !(t[k][0] > t[k - 1][0])) {
+            Err(kp + "/0", "stroke must increase, got " + Num(t[k][0]) + " after " +
+                               Num(t[k - 1][0]) + who);
+            ok = false;
+          }
+          if (!std::isfinite(t[k][1]) || t[k][1] <= 0) {
+            Err(kp + "/1", "orifice area must be > 0, got " + Num(t[k][1]) + who);
+            ok = false;
+          }
+        }
+        if (ok && t.size() == 1) {
+          g.orifice_area = t[0][1];  // one point: a constant area
+        } else if (ok) {
+          std::vector<CurvePoint> pts;
+          for (const auto& q : t) pts.push_back({q[0], q[1]});
+          m_.curve_id.push_back("metering pin " + ss.id);
+          m_.curves.push_back(Curve::FromPointsAsGiven(pts, Curve::Extrapolation::kHoldLoad));
+          g.metering = static_cast<int>(m_.curves.size()) - 1;
+        }
+      } else {
+        Err(op, "missing area or metering_pin" + who);
+      }
+    }
+    // Tire in series: a curve (elastic along it) or a linear stiffness.
+    if (o.has_tire) {
+      if (!o.tire_curve.empty() && o.tire_stiffness) {
+        Err(o.tire_path, "give either a tire curve or a stiffness, not both" + who);
+      } else if (!o.tire_curve.empty()) {
+        g.tire = BuildCurve(o.tire_curve, o.tire_path, CurveUse::kCrush, 0);
+        if (g.tire >= 0 && !(m_.curves[g.tire].MaxSlopePositive() > 0)) {
+          Err(o.tire_path, "the tire curve carries no load" + who);
+          g.tire = -1;
+        }
+      } else if (o.tire_stiffness) {
+        if (!std::isfinite(*o.tire_stiffness) || *o.tire_stiffness <= 0) {
+          Err(o.tire_path + "/stiffness", "must be > 0, got " + Num(*o.tire_stiffness) + who);
+        } else {
+          m_.curve_id.push_back("tire " + ss.id);
+          m_.curves.push_back(Curve::Linear(*o.tire_stiffness));
+          g.tire = static_cast<int>(m_.curves.size()) - 1;
+        }
+      } else {
+        Err(o.tire_path, "a tire needs a curve id or {\"stiffness\": k}" + who);
+      }
+    }
+    if (d_.size() != errors) return -1;
+    // Bottoming: 100 times the gas spring's stiffness at full stroke unless given.
+    const double V = g.v0 - g.piston_area * g.stroke;
+    const double k_gas = g.n * g.piston_area * g.piston_area * g.p0 * std::pow(g.v0 / V, g.n) / V;
+    opt(o.stop_stiffness, "stop_stiffness", 100.0 * k_gas, false, &g.stop_stiffness);
+    m_.gear.push_back(g);
+    return static_cast<int>(m_.gear.size()) - 1;
   }
 
   // Attitude, velocity and height of the whole model (SPEC §2).

@@ -90,6 +90,7 @@ Vec3 SpringAxisAtStart(const Model& m, int s) {
 }
 
 double SpringStiffnessBound(const Model& m, int s) {
+  if (m.spring_gear[s] >= 0) return OleoStiffnessBound(m.gear[m.spring_gear[s]], m.curves);
   const Curve& c = m.curves[m.spring_curve[s]];
   double k = std::max(c.MaxSlopePositive(), m.spring_k_unload[s]);
   if (m.ground_soil_curve >= 0) {
@@ -129,21 +130,29 @@ void ComputeSpringForces(const Model& m, double /*t*/, const BodyStates& y,
     const Vec3 v_c = v_att + ws.w_W[mi].cross(x_c_in - attach);
     const double rate = nd > 0.05 ? n.dot(v_c) / nd : 0.0;
 
-    double f_el = SeriesLoad(m, s, s0, s1, delta);
-    double f_ax = 0, f_damp = 0;
-    const bool contact = delta > 0 && (f_el > 0 || delta > s1.crush.d_perm);
-    if (contact) {
-      f_damp = m.spring_c[s] * rate;
-      f_ax = std::max(0.0, f_el + f_damp);
-      f_damp = f_ax - f_el;
+    double f_ax = 0;
+    bool contact = false;
+    if (m.spring_gear[s] >= 0) {
+      // Oleo strut and tire (gear.h): its load, stroke and energies.
+      f_ax = UpdateOleoStrut(m.gear[m.spring_gear[s]], m.curves, delta, rate, dt, s0, s1);
+      contact = f_ax > 0;
+    } else {
+      double f_el = SeriesLoad(m, s, s0, s1, delta);
+      double f_damp = 0;
+      contact = delta > 0 && (f_el > 0 || delta > s1.crush.d_perm);
+      if (contact) {
+        f_damp = m.spring_c[s] * rate;
+        f_ax = std::max(0.0, f_el + f_damp);
+        f_damp = f_ax - f_el;
+      }
+      // Energies: crush work (spring + soil) and damping, by the trapezoid.
+      s1.crush_work = s0.crush_work +
+                      0.5 * (s0.crush.f + s1.crush.f) * (s1.crush.d - s0.crush.d) +
+                      0.5 * (s0.soil.f + s1.soil.f) * (s1.soil.d - s0.soil.d);
+      const double p_damp = f_damp * rate;
+      s1.damping_work = s0.damping_work + 0.5 * (s0.damping_power + p_damp) * dt;
+      s1.damping_power = p_damp;
     }
-    // Energies: crush work (spring + soil) and damping, by the trapezoid.
-    s1.crush_work = s0.crush_work +
-                    0.5 * (s0.crush.f + s1.crush.f) * (s1.crush.d - s0.crush.d) +
-                    0.5 * (s0.soil.f + s1.soil.f) * (s1.soil.d - s0.soil.d);
-    const double p_damp = f_damp * rate;
-    s1.damping_work = s0.damping_work + 0.5 * (s0.damping_power + p_damp) * dt;
-    s1.damping_power = p_damp;
     s1.force = f_ax;
     s1.crush_rate = rate;
 

@@ -64,6 +64,13 @@ bool HasHead(C c, int o) { return c.model.aux.occupant_head[o] >= 0; }
 
 BeamState Beam(C c, int b) { return GetBeamHistory(c.model, c.state.h, b); }
 
+// Strut metrics (gear.h): the strut's value, NaN for a crush spring.
+bool HasStruts(const Model& m) { return !m.gear.empty(); }
+template <double GearState::*F>
+double StrutMetric(C c, int k) {
+  return c.model.spring_gear[k] >= 0 ? c.state.h.springs[k].gear.*F : kNaN;
+}
+
 const RunMetricDef kRunMetrics[] = {
     {"t_reached", Q::kTime, "time the run reached", [](C c) { return c.state.t; }},
     {"steps", Q::kOne, "integration steps taken", [](C c) { return double(c.state.step); }},
@@ -227,6 +234,25 @@ const EntityMetricDef kEntityMetrics[] = {
      [](C c, int k) { return c.state.h.springs[k].crush.d_perm; }},
     {kS, "peak_force", Q::kForce, "largest |axial load| over every step",
      [](C c, int k) { return c.mon.peak_spring_force[k]; }},
+    // --- oleo struts (gear.h): springs of type oleo, NaN for crush springs ---
+    {kS, "max_stroke", Q::kLength,
+     "largest strut stroke; models with oleo struts only, NaN for crush springs",
+     StrutMetric<&GearState::max_stroke>, nullptr, true, HasStruts},
+    {kS, "gas_energy", Q::kEnergy,
+     "work stored in the strut's gas spring at the end (in its CE); NaN for crush springs",
+     StrutMetric<&GearState::gas_work>, nullptr, true, HasStruts},
+    {kS, "stop_energy", Q::kEnergy,
+     "work stored in the strut's bottoming stop at the end (in its CE); NaN for crush springs",
+     StrutMetric<&GearState::stop_work>, nullptr, true, HasStruts},
+    {kS, "tire_energy", Q::kEnergy,
+     "work stored in the strut's tire at the end (in its CE); NaN for crush springs",
+     StrutMetric<&GearState::tire_work>, nullptr, true, HasStruts},
+    {kS, "orifice_energy", Q::kEnergy,
+     "work dissipated by the strut's orifice (in its DE); NaN for crush springs",
+     StrutMetric<&GearState::orifice_work>, nullptr, true, HasStruts},
+    {kS, "seal_energy", Q::kEnergy,
+     "work dissipated by the strut's seal friction (in its DE); NaN for crush springs",
+     StrutMetric<&GearState::seal_work>, nullptr, true, HasStruts},
     // --- occupants ---
     {kO, "dri_max", Q::kOne, "peak spinal DRI (compression)", [](C c, int o) { return c.mon.dri_max[o]; }},
     {kO, "dri_max_t", Q::kTime, "time of dri_max", [](C c, int o) { return c.mon.dri_t[o]; }},
@@ -315,6 +341,7 @@ void CollectMetrics(const Model& m, const State& s, const Monitors& mon, RunSumm
   // Numbers the run reports are finite: a diverged state reports 0 rather
   // than NaN, except where NaN is documented as "none" (first_rupture_t).
   for (const RunMetricDef& d : kRunMetrics) {
+    if (d.present && !d.present(m)) continue;
     double v = d.get(c);
     if (!std::isfinite(v) && std::strcmp(d.name, "first_rupture_t") != 0) v = 0;
     out->metrics.push_back({d.name, v, QuantityUnits(m, d.quantity), d.description});
@@ -327,7 +354,7 @@ void CollectMetrics(const Model& m, const State& s, const Monitors& mon, RunSumm
   }
   for (const EntityMetricDef& d : kEntityMetrics) {
     const int n = EntityCount(m, d.entity);
-    if (n == 0) continue;
+    if (n == 0 || (d.present && !d.present(m))) continue;
     if (d.text) {
       RunSummary::EntityText t{d.entity, d.name, d.description, {}};
       for (int i = 0; i < n; ++i) t.values.push_back(d.text(c, i));

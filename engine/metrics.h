@@ -33,6 +33,9 @@ struct RunMetricDef {
   Quantity quantity;
   const char* description;
   double (*get)(const MetricContext& c);
+  // nullptr: in every run; else only in runs of models for which it
+  // returns true (as ChannelDef::present).
+  bool (*present)(const Model& model) = nullptr;
 };
 
 // An entity metric: a number per entity, or (text != nullptr) a string.
@@ -46,6 +49,9 @@ struct EntityMetricDef {
   double (*get)(const MetricContext& c, int i);
   std::string (*text)(const MetricContext& c, int i) = nullptr;
   bool nan_if_absent = false;  // NaN is possible (see description)
+  // nullptr: for every model that has the entity; else only for models for
+  // which it returns true (the strut metrics: models with oleo struts).
+  bool (*present)(const Model& model) = nullptr;
 };
 
 std::span<const RunMetricDef> RunMetricTable();

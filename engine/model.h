@@ -10,6 +10,7 @@
 
 #include "engine/auxiliary_model.h"
 #include "engine/curve.h"
+#include "engine/gear.h"
 #include "engine/math.h"
 #include "engine/table.h"
 #include "engine/units.h"
@@ -158,6 +159,10 @@ struct Model {
   std::vector<double> spring_c;        // damping, force per crush rate
   std::vector<double> spring_mu_s, spring_mu_k;  // static, sliding friction
   std::vector<double> spring_k_stick;  // tangential stick stiffness
+  // Landing gear (gear.h): per spring the index of its oleo strut in
+  // `gear`, or -1 for a crush spring.
+  std::vector<int> spring_gear;
+  std::vector<OleoStrut> gear;
 
   // --- ground ---
   double ground_slope = 0;   // rad about ground y

@@ -119,6 +119,21 @@ struct BeamSpec {
   std::string path;
 };
 
+// An oleo-pneumatic strut (spring "type": "oleo", gear.h): the SPEC §6
+// words, plus p_atm, stop_stiffness and seal_velocity.
+struct OleoSpec {
+  std::optional<double> piston_area, p0, v0, n, stroke, hydraulic_area, oil_density;
+  std::optional<double> seal_friction, seal_velocity, p_atm, stop_stiffness;
+  bool has_orifice = false;
+  std::optional<double> cd, orifice_area;
+  std::optional<TablePoints> metering_pin;
+  std::string orifice_path;
+  bool has_tire = false;
+  std::string tire_curve;                // a curve id, or
+  std::optional<double> tire_stiffness;  // a linear tire
+  std::string tire_path;
+};
+
 struct SpringSpec {
   std::string id;
   std::string at;  // mass or node id
@@ -131,9 +146,8 @@ struct SpringSpec {
   double damping = 0;
   std::optional<double> friction;           // sliding; default ground friction
   std::optional<double> static_friction;    // default = sliding
-  std::string kind = "crush";               // crush | oleo | tire
-  std::map<std::string, double> gear;       // oleo / tire parameters
-  TablePoints metering;                     // oleo orifice area vs stroke
+  std::string type = "crush";               // crush | oleo
+  std::optional<OleoSpec> oleo;             // when type is oleo
   std::string path;
 };
 

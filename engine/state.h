@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/crush.h"
+#include "engine/gear.h"
 #include "engine/hysteresis.h"
 #include "engine/math.h"
 #include "engine/model.h"
@@ -106,6 +107,7 @@ struct SpringState {
   double damping_work = 0;   // DE: axial damping, and the tangential damper
   double damping_power = 0;  // axial damping power at the last commit
   double friction_work = 0;  // FE: work dissipated by sliding, never decreases
+  GearState gear{};          // oleo struts only (gear.h)
 };
 
 // Everything that carries history from step to step, advanced together.

@@ -414,11 +414,56 @@ void ReadBeam(Reader& r, const json& o, const std::string& p, BeamSpec* b) {
   }
 }
 
+void ReadOleo(Reader& r, const json& o, const std::string& p, OleoSpec* g) {
+  g->piston_area = r.OptNumber(o, "piston_area", p);
+  g->p0 = r.OptNumber(o, "p0", p);
+  g->v0 = r.OptNumber(o, "v0", p);
+  g->n = r.OptNumber(o, "n", p);
+  g->stroke = r.OptNumber(o, "stroke", p);
+  g->hydraulic_area = r.OptNumber(o, "hydraulic_area", p);
+  g->oil_density = r.OptNumber(o, "oil_density", p);
+  g->seal_friction = r.OptNumber(o, "seal_friction", p);
+  g->seal_velocity = r.OptNumber(o, "seal_velocity", p);
+  g->p_atm = r.OptNumber(o, "p_atm", p);
+  g->stop_stiffness = r.OptNumber(o, "stop_stiffness", p);
+  g->orifice_path = p + "/orifice";
+  if (auto it = o.find("orifice"); it != o.end() && r.IsObject(*it, g->orifice_path)) {
+    g->has_orifice = true;
+    r.Keys(*it, g->orifice_path, {"cd", "area", "metering_pin"});
+    g->cd = r.OptNumber(*it, "cd", g->orifice_path);
+    g->orifice_area = r.OptNumber(*it, "area", g->orifice_path);
+    if (auto mp = it->find("metering_pin"); mp != it->end()) {
+      g->metering_pin.emplace();
+      r.Points(*mp, g->orifice_path + "/metering_pin", &*g->metering_pin);
+    }
+  }
+  g->tire_path = p + "/tire";
+  if (auto it = o.find("tire"); it != o.end()) {
+    g->has_tire = true;
+    if (it->is_string()) {
+      g->tire_curve = it->get<std::string>();
+    } else if (r.IsObject(*it, g->tire_path)) {
+      r.Keys(*it, g->tire_path, {"stiffness", "curve"});
+      g->tire_stiffness = r.OptNumber(*it, "stiffness", g->tire_path);
+      r.String(*it, "curve", g->tire_path, &g->tire_curve);
+    }
+  }
+}
+
 void ReadSpring(Reader& r, const json& o, const std::string& p, SpringSpec* s) {
   s->path = p;
   if (!r.IsObject(o, p)) return;
-  r.Keys(o, p, {"id", "at", "offset", "direction", "length", "crush", "stiffness", "unload_stiffness",
-                "damping", "friction", "static_friction", "kind", "gear", "metering"});
+  r.String(o, "type", p, &s->type);
+  if (s->type == "oleo") {
+    r.Keys(o, p, {"id", "at", "offset", "direction", "length", "friction", "static_friction", "type",
+                  "piston_area", "p0", "v0", "n", "stroke", "orifice", "hydraulic_area", "oil_density",
+                  "seal_friction", "seal_velocity", "p_atm", "stop_stiffness", "tire"});
+    s->oleo.emplace();
+    ReadOleo(r, o, p, &*s->oleo);
+  } else {
+    r.Keys(o, p, {"id", "at", "offset", "direction", "length", "crush", "stiffness", "unload_stiffness",
+                  "damping", "friction", "static_friction", "type"});
+  }
   s->id = r.Id(o, p);
   s->at = r.Ref(o, "at", p, true);
   r.Vec(o, "offset", p, &s->offset);
@@ -430,7 +475,6 @@ void ReadSpring(Reader& r, const json& o, const std::string& p, SpringSpec* s) {
   s->damping = r.NumberOr(o, "damping", p, 0.0);
   s->friction = r.OptNumber(o, "friction", p);
   s->static_friction = r.OptNumber(o, "static_friction", p);
-  r.String(o, "kind", p, &s->kind);
 }
 
 void ReadCurve(Reader& r, const std::string& id, const json& o, const std::string& p, CurveSpec* c) {
