@@ -77,6 +77,13 @@ BASE = {
 }
 
 
+# A nose-gear strut on the floor mass (docs/gear-and-aero.md).
+OLEO = {"id": "nose", "at": "floor", "type": "oleo", "direction": "ground_normal", "length": 0.3,
+        "piston_area": 0.005, "p0": 1.2e6, "v0": 0.002, "n": 1.1, "stroke": 0.2,
+        "orifice": {"cd": 0.7, "metering_pin": [[0, 6e-4], [0.2, 3e-4]]},
+        "oil_density": 850, "seal_friction": 200, "tire": {"stiffness": 4e5}}
+
+
 def variant(edit):
     doc = copy.deepcopy(BASE)
     edit(doc)
@@ -89,7 +96,7 @@ def setk(path, value):
         obj = doc
         for k in path[:-1]:
             obj = obj[k]
-        obj[path[-1]] = value
+        obj[path[-1]] = copy.deepcopy(value)
     return edit
 
 
@@ -143,6 +150,11 @@ GOOD = [
          setk(["gravity"], 0))),
     ("float64 deflated time histories",
      seq(setk(["run", "output_precision"], "float64"), setk(["run", "output_compression"], "deflate"))),
+    ("oleo strut with a tire and a metering pin",
+     setk(["springs", 0], OLEO)),
+    ("oleo strut with a constant orifice and a tire curve",
+     seq(setk(["springs", 0], OLEO), setk(["springs", 0, "orifice"], {"cd": 0.7, "area": 6e-4}),
+         setk(["springs", 0, "tire"], "pad"))),
     ("attitude, angular velocity, soft ground",
      seq(setk(["initial", "attitude_deg"], {"roll": 5, "pitch": -10, "yaw": 0}),
          setk(["initial", "angular_velocity_deg"], [0, 10, 0]),
@@ -196,6 +208,16 @@ BAD = [
     ("ground slope 90 degrees", setk(["ground", "slope_deg"], 90), "/ground/slope_deg"),
     ("fixed is a string", setk(["masses", 1, "fixed"], "yes"), "/masses/1/fixed"),
     ("run is an array", setk(["run"], [0.1, 1e-5]), "/run"),
+    ("oleo strut without an orifice", seq(setk(["springs", 0], OLEO), delk(["springs", 0, "orifice"])),
+     "/springs/0/orifice"),
+    ("oleo strut with a crush-spring damping", seq(setk(["springs", 0], OLEO), setk(["springs", 0, "damping"], 10)),
+     "/springs/0/damping"),
+    ("oleo orifice cd above 1", seq(setk(["springs", 0], OLEO), setk(["springs", 0, "orifice", "cd"], 1.2)),
+     "/springs/0/orifice/cd"),
+    ("oleo orifice with area and metering pin",
+     seq(setk(["springs", 0], OLEO), setk(["springs", 0, "orifice", "area"], 5e-4)), "/springs/0/orifice"),
+    ("oleo strut missing p0", seq(setk(["springs", 0], OLEO), delk(["springs", 0, "p0"])), "/springs/0/p0"),
+    ("unknown spring type", setk(["springs", 0, "type"], "tyre"), "/springs/0/type"),
 ]
 
 
