@@ -43,6 +43,7 @@ class Compiler {
     CompileGround();
     CompileBeams();
     CompileSprings();
+    CompileAero(spec_, m_, d_);
     if (d_.empty()) ApplyInitialConditions();
     CompileAuxiliary(spec_, m_, d_);
     if (!d_.empty()) throw InputError(spec_.file, d_);

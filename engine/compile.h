@@ -13,6 +13,10 @@ namespace openkrash {
 // Throws InputError(spec.file, ...) when the spec cannot be compiled.
 Model Compile(const ModelSpec& spec);
 
+// Aerodynamic surfaces (spec.aero -> model.aero; compile_aero.cc), after
+// the masses. Problems go to d.
+void CompileAero(const ModelSpec& spec, Model& model, Diagnostics& d);
+
 // Gershgorin bound on the highest natural frequency of the linearised
 // structure at t = 0, and the stable step for the model's integrator.
 void EstimateStableStep(Model& model);

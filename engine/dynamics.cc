@@ -1,5 +1,6 @@
 #include "engine/dynamics.h"
 
+#include "engine/aero.h"
 #include "engine/beam.h"
 #include "engine/ground.h"
 #include "engine/lane_vec.h"
@@ -147,9 +148,10 @@ void ComputeAccelerations(const Model& m, double t, const BodyStates& y,
   ComputeBeamForces(m, y, base, dt, next, ws, eval);
   ComputeSpringForces(m, t, y, base.springs, dt, next.springs, ws);
 
-  // Power into the structure from outside: lift, prescribed loads, and the
-  // reaction of kinematic masses that move (their drive does work).
-  double power = 0;
+  // Power into the structure from outside: aerodynamics, lift, prescribed
+  // loads, and the reaction of kinematic masses that move (their drive
+  // does work).
+  double power = m.aero.empty() ? 0.0 : ComputeAeroForces(m, y, ws);
   for (const PrescribedLoad& pl : m.prescribed) {
     if (pl.quantity == PrescribedLoad::Quantity::kAcceleration) continue;
     Vec3 v = Vec3::Zero();

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/aero.h"
 #include "engine/auxiliary_model.h"
 #include "engine/curve.h"
 #include "engine/gear.h"
@@ -82,6 +83,9 @@ struct Model {
   std::vector<MassRole> mass_role;
   std::vector<Vec3> mass_lift_W;       // constant lift force, ground axes
   std::vector<int> mass_accel_table;   // index into prescribed, -1 none
+
+  // --- aerodynamic surfaces (aero.h) ---
+  std::vector<AeroSurface> aero;
 
   // --- prescribed loads and motions ---
   std::vector<PrescribedLoad> prescribed;

@@ -168,6 +168,14 @@ struct VolumeSpec {
   std::string path;
 };
 
+// Aerodynamics from stability derivatives (SPEC §6, aero.h).
+struct AeroSpec {
+  std::vector<std::pair<std::string, double>> at;  // masses and their shares
+  std::optional<double> air_density, reference_area, reference_chord;
+  double CL0 = 0, CL_alpha = 0, CD0 = 0, CD_alpha2 = 0, Cm0 = 0, Cm_alpha = 0, Cm_q = 0;
+  std::string path;
+};
+
 struct RunSpec {
   double t_end = 0.1, dt = 1e-5, output_dt = 1e-4;
   std::string integrator = "krash";  // krash | verlet
@@ -221,6 +229,7 @@ struct ModelSpec {
   std::vector<SpringSpec> springs;
   std::vector<OccupantSpec> occupants;
   std::vector<VolumeSpec> volumes;
+  std::vector<AeroSpec> aero;
 };
 
 }  // namespace openkrash

@@ -503,6 +503,39 @@ void ReadCurve(Reader& r, const std::string& id, const json& o, const std::strin
   }
 }
 
+void ReadAero(Reader& r, const json& o, const std::string& p, AeroSpec* a) {
+  a->path = p;
+  if (!r.IsObject(o, p)) return;
+  r.Keys(o, p, {"at", "air_density", "reference_area", "reference_chord", "CL0", "CL_alpha", "CD0",
+                "CD_alpha2", "Cm0", "Cm_alpha", "Cm_q"});
+  if (auto it = o.find("at"); it == o.end()) {
+    r.Err(p + "/at", "missing at (a mass id, or [[mass id, fraction], ...])");
+  } else if (it->is_string()) {
+    a->at.emplace_back(it->get<std::string>(), 1.0);
+  } else if (it->is_array()) {
+    for (size_t k = 0; k < it->size(); ++k) {
+      const json& e = (*it)[k];
+      if (!e.is_array() || e.size() != 2 || !e[0].is_string() || !e[1].is_number()) {
+        r.Err(p + "/at/" + std::to_string(k), "must be a pair [mass id, fraction]");
+        continue;
+      }
+      a->at.emplace_back(e[0].get<std::string>(), e[1].get<double>());
+    }
+  } else {
+    r.Err(p + "/at", std::string("must be a mass id or [[mass id, fraction], ...], got ") + TypeName(*it));
+  }
+  a->air_density = r.OptNumber(o, "air_density", p);
+  a->reference_area = r.OptNumber(o, "reference_area", p);
+  a->reference_chord = r.OptNumber(o, "reference_chord", p);
+  a->CL0 = r.NumberOr(o, "CL0", p, 0);
+  a->CL_alpha = r.NumberOr(o, "CL_alpha", p, 0);
+  a->CD0 = r.NumberOr(o, "CD0", p, 0);
+  a->CD_alpha2 = r.NumberOr(o, "CD_alpha2", p, 0);
+  a->Cm0 = r.NumberOr(o, "Cm0", p, 0);
+  a->Cm_alpha = r.NumberOr(o, "Cm_alpha", p, 0);
+  a->Cm_q = r.NumberOr(o, "Cm_q", p, 0);
+}
+
 }  // namespace
 
 ModelSpec ParseModelSpec(const json& doc, const std::string& file, const std::string& text) {
@@ -523,7 +556,7 @@ ModelSpec ParseModelSpec(const json& doc, const std::string& file, const std::st
   }
   r.Keys(doc, "", {"schema", "name", "units", "gravity", "run", "initial", "ground", "stations",
                    "symmetric_half", "masses", "nodes", "curves", "beams", "springs", "occupants",
-                   "volumes"});
+                   "volumes", "aero"});
   r.String(doc, "name", "", &s.name);
   r.String(doc, "units", "", &s.units);
   if (auto it = doc.find("gravity"); it != doc.end() && !it->is_null()) s.gravity = r.OptNumber(doc, "gravity", "");
@@ -695,6 +728,18 @@ ModelSpec ParseModelSpec(const json& doc, const std::string& file, const std::st
         }
       }
       s.volumes.push_back(v);
+    }
+  }
+  // One aerodynamic surface, or several.
+  if (auto it = doc.find("aero"); it != doc.end()) {
+    if (it->is_array()) {
+      for (size_t k = 0; k < it->size(); ++k) {
+        s.aero.emplace_back();
+        ReadAero(r, (*it)[k], "/aero/" + std::to_string(k), &s.aero.back());
+      }
+    } else {
+      s.aero.emplace_back();
+      ReadAero(r, *it, "/aero", &s.aero.back());
     }
   }
   if (!d.empty()) throw InputError(file, d);

@@ -155,6 +155,14 @@ GOOD = [
     ("oleo strut with a constant orifice and a tire curve",
      seq(setk(["springs", 0], OLEO), setk(["springs", 0, "orifice"], {"cd": 0.7, "area": 6e-4}),
          setk(["springs", 0, "tire"], "pad"))),
+    ("aerodynamics on one mass",
+     setk(["aero"], {"at": "roof", "reference_area": 16, "reference_chord": 1.5, "CL0": 0.2,
+                     "CL_alpha": 5.0, "CD0": 0.03, "CD_alpha2": 0.5, "Cm0": 0.01, "Cm_alpha": -0.8,
+                     "Cm_q": -8})),
+    ("aerodynamics shared by fraction, two surfaces",
+     setk(["aero"], [{"at": [["roof", 0.4], ["floor", 0.6]], "air_density": 1.0, "reference_area": 10,
+                      "CL_alpha": 4.5},
+                     {"at": "floor", "reference_area": 2, "CD0": 0.1}])),
     ("attitude, angular velocity, soft ground",
      seq(setk(["initial", "attitude_deg"], {"roll": 5, "pitch": -10, "yaw": 0}),
          setk(["initial", "angular_velocity_deg"], [0, 10, 0]),
@@ -218,6 +226,11 @@ BAD = [
      seq(setk(["springs", 0], OLEO), setk(["springs", 0, "orifice", "area"], 5e-4)), "/springs/0/orifice"),
     ("oleo strut missing p0", seq(setk(["springs", 0], OLEO), delk(["springs", 0, "p0"])), "/springs/0/p0"),
     ("unknown spring type", setk(["springs", 0, "type"], "tyre"), "/springs/0/type"),
+    ("aero without a reference area", setk(["aero"], {"at": "roof", "CL0": 0.2}), "/aero/reference_area"),
+    ("aero fraction is a string", setk(["aero"], {"at": [["roof", "half"]], "reference_area": 1}),
+     "/aero/at/0"),
+    ("unknown key in aero", setk(["aero"], {"at": "roof", "reference_area": 1, "CLa": 5}), "/aero/CLa"),
+    ("negative drag", setk(["aero"], {"at": "roof", "reference_area": 1, "CD0": -0.1}), "/aero/CD0"),
 ]
 
 
