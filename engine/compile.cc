@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "engine/balance.h"
 #include "engine/beam.h"
 #include "engine/compile_warnings.h"
 #include "engine/materials.h"
@@ -68,6 +69,7 @@ class Compiler {
         m_.mass_Iinv_soa[k][i] = Iinv(k / 3, k % 3);
       }
     }
+    if (spec_.initial.balance) Balance();
     EstimateStableStep(m_);
     if (m_.dt > m_.dt_stable) {
       m_.warnings.push_back("run.dt = " + Num(m_.dt) + " s exceeds the stable estimate " +
@@ -988,11 +990,24 @@ class Compiler {
     return static_cast<int>(m_.gear.size()) - 1;
   }
 
+  // Initial balance (balance.h): the static equilibrium, or a refusal.
+  void Balance() {
+    const BalanceReport rep = SolveInitialBalance(m_);
+    if (!rep.ok) {
+      Err(spec_.initial.path + "/balance", rep.message);
+      throw InputError(spec_.file, d_);
+    }
+    m_.balanced = true;
+    m_.balance_iterations = rep.iterations;
+    m_.balance_residual_g = rep.residual_g;
+    m_.balance_residual_rot_g = rep.residual_rot_g;
+    m_.balance_path_deceleration = rep.path_deceleration;
+  }
+
   // Attitude, velocity and height of the whole model (SPEC §2).
   void ApplyInitialConditions() {
     const InitialSpec& ic = spec_.initial;
     // Not built yet: refuse rather than run something else than asked.
-    if (ic.balance) Err(ic.path + "/balance", "the initial-balance option is not available yet");
     if (spec_.symmetric_half) Err("/symmetric_half", "symmetric half models are not available yet");
     for (const auto* v : {&ic.velocity, &ic.angular_velocity})
       if (!Finite3(*v)) Err(ic.path, "initial velocities must be finite");

@@ -5,6 +5,7 @@
 // kind, indices not names; sizes are n<object>. Quantities are in the
 // model's own consistent unit system (SI, in-lbf-s or mm-t-s; see units.h).
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,8 @@
 #include "engine/units.h"
 
 namespace openkrash {
+
+struct Histories;  // state.h
 
 enum class MassKind { kFree, kFixed, kPrescribed };
 enum class MassRole { kOther, kFloor, kSeat };
@@ -182,6 +185,14 @@ struct Model {
   // Initial state, in generalised form, filled by Compile.
   std::vector<Vec3> init_p, init_v, init_w_B;
   std::vector<Quat> init_q;
+  // Initial balance (balance.h): the preloaded histories the run starts
+  // from (null: all zero), and the residual acceleration per mass (g)
+  // that `openkrash check` and `run` print.
+  std::shared_ptr<const Histories> init_histories;
+  bool balanced = false;
+  int balance_iterations = 0;
+  std::vector<double> balance_residual_g, balance_residual_rot_g;
+  double balance_path_deceleration = 0;  // model length/s², relieved along the flight path
 };
 
 }  // namespace openkrash

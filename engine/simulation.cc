@@ -81,7 +81,8 @@ State MakeInitialState(const Model& m) {
     s.y.w_B[i] = m.init_w_B[i];
   }
   s.y_prev = s.y;
-  ResetHistories(m, s.h);
+  if (m.init_histories) s.h = *m.init_histories;  // preloaded by the initial balance
+  else ResetHistories(m, s.h);
   return s;
 }
 

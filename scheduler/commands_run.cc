@@ -21,6 +21,22 @@ void PrintWarnings(const Model& m) {
   for (const std::string& w : m.warnings) std::cerr << m.source_file << ": warning: " << w << "\n";
 }
 
+// KRASH prints the residual acceleration of every mass after its initial
+// balance; so do `check` and `run`.
+void PrintBalance(const Model& m) {
+  if (!m.balanced) return;
+  std::printf("balance    static equilibrium in %d Newton steps; residual acceleration per mass "
+              "in g (translation, and rotation as angular acceleration times the model's size):\n",
+              m.balance_iterations);
+  for (int i = 0; i < m.nmass; ++i)
+    std::printf("  %-30s %10.3g %10.3g\n", m.mass_id[i].c_str(), m.balance_residual_g[i],
+                m.balance_residual_rot_g[i]);
+  if (m.balance_path_deceleration != 0)
+    std::printf("  deceleration along the flight path (no thrust): %.6g %s/s^2 (%.4g g)\n",
+                m.balance_path_deceleration, m.units.length.c_str(),
+                m.balance_path_deceleration / m.g_unit);
+}
+
 }  // namespace
 
 int CommandCheck(const CheckArgs& a) {
@@ -43,6 +59,7 @@ int CommandCheck(const CheckArgs& a) {
   std::printf("stable dt  %.4g s (omega_max %.4g rad/s, stiffest: %s)\n", m.dt_stable, m.omega_max,
               m.stiffest.c_str());
   for (const std::string& w : m.warnings) std::printf("warning    %s\n", w.c_str());
+  PrintBalance(m);
   return 0;
 }
 
@@ -106,6 +123,7 @@ int CommandRun(const RunArgs& a) {
   }
   CheckBudget(a.model, "the run", e.file_bytes, e.memory_bytes, budget);
 
+  if (!a.quiet) PrintBalance(m);
   RunWriterOptions opt;
   opt.model_file = a.model;
   opt.float64 = m.output_float64;
