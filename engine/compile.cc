@@ -46,6 +46,7 @@ class Compiler {
     CompileSprings();
     CompileAero(spec_, m_, d_);
     if (d_.empty()) ApplyInitialConditions();
+    if (d_.empty()) ApplySymmetry();
     CompileAuxiliary(spec_, m_, d_);
     if (!d_.empty()) throw InputError(spec_.file, d_);
     PackBeamBlocks(m_);
@@ -505,8 +506,11 @@ class Compiler {
         };
         const bool fa = m_.mass_kind[ma] == MassKind::kFree;
         const bool fb = m_.mass_kind[mb] == MassKind::kFree;
-        const double m_eff = reduced(m_.mass_m[ma], m_.mass_m[mb], fa, fb);
-        const double i_eff = reduced(ex.dot(m_.mass_I[ma] * ex), ex.dot(m_.mass_I[mb] * ex), fa, fb);
+        // A half model's masses on the plane are half masses: the whole
+        // one sets the damping, as in the full model.
+        const double wa = HalvedOnPlane(ma) ? 2.0 : 1.0, wb = HalvedOnPlane(mb) ? 2.0 : 1.0;
+        const double m_eff = reduced(wa * m_.mass_m[ma], wb * m_.mass_m[mb], fa, fb);
+        const double i_eff = reduced(wa * ex.dot(m_.mass_I[ma] * ex), wb * ex.dot(m_.mass_I[mb] * ex), fa, fb);
         auto coef = [&](double k, double mm) {
           return (k > 0 && mm > 0) ? 2 * bs.damping_ratio / std::sqrt(k / mm) : 0.0;
         };
@@ -990,6 +994,50 @@ class Compiler {
     return static_cast<int>(m_.gear.size()) - 1;
   }
 
+  // In a half model, mass i lies on the plane y = 0 (and was given halved).
+  bool HalvedOnPlane(int i) const {
+    if (spec_.symmetry != "y=0") return false;
+    const Vec3& p = m_.init_p[i];
+    return std::abs(p.y()) <= 1e-9 * std::max(1.0, p.norm());
+  }
+
+  // A half model (SPEC §6 "symmetry": "y=0"): the free masses on the plane
+  // y = 0 are held in y, roll and yaw (ComputeAccelerations), which needs a
+  // symmetric start. docs/gear-and-aero.md says what the user halves.
+  void ApplySymmetry() {
+    const std::string& sym = spec_.symmetry;
+    if (sym == "none") return;
+    if (sym != "y=0") {
+      Err("/symmetry", "unknown symmetry \"" + sym + "\" (none or y=0)");
+      return;
+    }
+    m_.half_model = true;
+    const InitialSpec& ic = spec_.initial;
+    if (ic.velocity[1] != 0)
+      Err(ic.path + "/velocity", "a half model (symmetry y=0) needs velocity y = 0, got " +
+                                     Num(ic.velocity[1]));
+    if (ic.angular_velocity[0] != 0 || ic.angular_velocity[2] != 0)
+      Err(ic.path + "/angular_velocity", "a half model (symmetry y=0) turns only in pitch: roll and "
+                                         "yaw rates must be 0");
+    if (ic.roll_deg != 0 || ic.yaw_deg != 0)
+      Err(ic.path + "/attitude_deg", "a half model (symmetry y=0) needs roll = yaw = 0");
+    for (int i = 0; i < m_.nmass; ++i) {
+      const MassSpec& ms = spec_.masses[i];
+      if (!HalvedOnPlane(i)) continue;
+      m_.init_p[i].y() = 0;  // on the plane
+      if (m_.mass_kind[i] != MassKind::kFree) continue;
+      if (ms.products[0] != 0 || ms.products[2] != 0)
+        Err(ms.path + "/products", "a mass on the plane of symmetry has Ixy = Iyz = 0, got " +
+                                       Num(ms.products[0]) + ", " + Num(ms.products[2]) + " (mass \"" +
+                                       ms.id + "\")");
+      if (ms.velocity && (*ms.velocity)[1] != 0)
+        Err(ms.path + "/velocity", "a mass on the plane of symmetry needs velocity y = 0 (mass \"" +
+                                       ms.id + "\")");
+      m_.init_v[i].y() = 0;
+      m_.mass_on_plane.push_back(i);
+    }
+  }
+
   // Initial balance (balance.h): the static equilibrium, or a refusal.
   void Balance() {
     const BalanceReport rep = SolveInitialBalance(m_);
@@ -1008,7 +1056,6 @@ class Compiler {
   void ApplyInitialConditions() {
     const InitialSpec& ic = spec_.initial;
     // Not built yet: refuse rather than run something else than asked.
-    if (spec_.symmetric_half) Err("/symmetric_half", "symmetric half models are not available yet");
     for (const auto* v : {&ic.velocity, &ic.angular_velocity})
       if (!Finite3(*v)) Err(ic.path, "initial velocities must be finite");
     if (!std::isfinite(ic.roll_deg) || !std::isfinite(ic.pitch_deg) || !std::isfinite(ic.yaw_deg))

@@ -188,6 +188,14 @@ void ComputeAccelerations(const Model& m, double t, const BodyStates& y,
     }
     power += m.mass_lift_W[i].dot(y.v_W[i]);
   }
+  // Half model: the plane's reaction holds its masses in y, roll and yaw
+  // (their body y axis is ground y, so body x and z rates are roll and
+  // yaw). Zero stays zero through every integrator path and lane.
+  for (const int i : m.mass_on_plane) {
+    f.a_W[i].y() = 0;
+    f.dw_B[i].x() = 0;
+    f.dw_B[i].z() = 0;
+  }
   ws.external_power = power;
 }
 

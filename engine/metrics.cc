@@ -73,6 +73,12 @@ double StrutMetric(C c, int k) {
 
 const RunMetricDef kRunMetrics[] = {
     {"t_reached", Q::kTime, "time the run reached", [](C c) { return c.state.t; }},
+    // Every value of a half model is the half's (docs/gear-and-aero.md,
+    // "Half models").
+    {"half_model", Q::kOne,
+     "1: a half model about y = 0 (\"symmetry\": \"y=0\"), every value the half's as modelled, "
+     "not doubled; half models only",
+     [](C) { return 1.0; }, [](const Model& m) { return m.half_model; }},
     {"steps", Q::kOne, "integration steps taken", [](C c) { return double(c.state.step); }},
     {"dt", Q::kTime, "integration step", [](C c) { return c.model.dt; }},
     {"dt_stable", Q::kTime, "stable step estimate at t = 0 (openkrash check)",

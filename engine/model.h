@@ -90,6 +90,11 @@ struct Model {
   // --- aerodynamic surfaces (aero.h) ---
   std::vector<AeroSurface> aero;
 
+  // --- symmetry (SPEC §6): a half model about y = 0; its free masses on
+  // the plane, held in y, roll and yaw (ComputeAccelerations) ---
+  bool half_model = false;
+  std::vector<int> mass_on_plane;
+
   // --- prescribed loads and motions ---
   std::vector<PrescribedLoad> prescribed;
 

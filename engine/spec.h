@@ -217,7 +217,7 @@ struct ModelSpec {
   std::string name;
   std::string units = "SI";
   std::optional<double> gravity;
-  bool symmetric_half = false;
+  std::string symmetry = "none";  // none | y=0 (a half model, SPEC §6)
   RunSpec run;
   InitialSpec initial;
   GroundSpec ground;

@@ -51,6 +51,9 @@ int CommandCheck(const CheckArgs& a) {
   std::printf("model      %s (%s)\n", m.name.c_str(), a.model.c_str());
   std::printf("units      %s, gravity %g %s/s^2\n", m.units.name.c_str(), m.gravity, m.units.length.c_str());
   std::printf("masses     %d   nodes %d   beams %d   springs %d\n", m.nmass, m.nnode, m.nbeam, m.nspring);
+  if (m.half_model)
+    std::printf("symmetry   y=0: a half model, %zu masses held on the plane (values are the half's)\n",
+                m.mass_on_plane.size());
   std::printf("total mass %.6g %s, weight %.6g %s\n", mt, m.units.mass.c_str(), mt * m.units.g0,
               m.units.force.c_str());
   std::printf("c.g.       [%.6g, %.6g, %.6g] %s (at t = 0)\n", cg.x(), cg.y(), cg.z(), m.units.length.c_str());

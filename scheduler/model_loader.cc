@@ -555,12 +555,12 @@ ModelSpec ParseModelSpec(const json& doc, const std::string& file, const std::st
     throw InputError(file, d);
   }
   r.Keys(doc, "", {"schema", "name", "units", "gravity", "run", "initial", "ground", "stations",
-                   "symmetric_half", "masses", "nodes", "curves", "beams", "springs", "occupants",
+                   "symmetry", "masses", "nodes", "curves", "beams", "springs", "occupants",
                    "volumes", "aero"});
   r.String(doc, "name", "", &s.name);
   r.String(doc, "units", "", &s.units);
   if (auto it = doc.find("gravity"); it != doc.end() && !it->is_null()) s.gravity = r.OptNumber(doc, "gravity", "");
-  s.symmetric_half = r.Bool(doc, "symmetric_half", "", false);
+  r.String(doc, "symmetry", "", &s.symmetry);
 
   if (auto it = doc.find("run"); it != doc.end() && r.IsObject(*it, "/run")) {
     r.Keys(*it, "/run", {"t_end", "dt", "output_dt", "integrator", "divergence_factor", "filter",

@@ -112,6 +112,13 @@ void BuildRunFile(const RunFileContent& c, h5::File& f) {
   f.SetAttr("/", "frame", "ground axes x forward, y right, z down; ground surface z = 0");
   f.SetAttr("/", "output_precision", o.float64 ? "float64" : "float32");
   f.SetAttr("/", "compression", CodecName(o.codec));
+  if (c.half_model) {
+    f.SetAttr("/", "symmetry", "y=0");
+    f.SetAttr("/", "half_model",
+              "a half model about y = 0: masses, loads, energies and every summary value are the "
+              "half's as modelled (not doubled); double the extensive ones (mass, loads, energies, "
+              "momentum) for the whole; accelerations, deflections and injury values are the whole's");
+  }
   if (!o.case_id.empty()) f.SetAttr("/", "case_id", o.case_id);
   if (!o.parameters_json.empty()) f.SetAttr("/", "parameters", o.parameters_json);
 

@@ -32,6 +32,7 @@ void H5RunWriter::Begin(const Model& model, const std::vector<ChannelInfo>& chan
   c.model_name = model.name;
   c.units = model.units.name;
   c.integrator = model.integrator == Integrator::kKrash ? "krash" : "verlet";
+  c.half_model = model.half_model;
   c.source_text = model.source_text;
   c.warnings = model.warnings;
   c.dt = model.dt;

@@ -62,6 +62,7 @@ struct RunFileContent {
   RunWriterOptions options;  // writer and callback unused here
   // From the model.
   std::string model_name, units, integrator, source_text;
+  bool half_model = false;  // "symmetry": "y=0"
   std::vector<std::string> warnings;
   double dt = 0, output_dt = 0;
   std::array<std::vector<std::string>, kEntityKinds> ids;  // as in the model
