@@ -67,8 +67,17 @@ int main(int argc, char** argv) {
                     "largest output to allow, e.g. 20G (default: half the free space of the file system)");
   c_run->add_option("--max-memory", run.max_memory, "largest memory to allow (default: 80 % of the available)");
   c_run->add_flag("-q,--quiet", run.quiet, "print only the status line");
+  c_run->add_option("--save-state", run.save_state,
+                    "save the full state at these times (s; the nearest output times) in the result "
+                    "file's /restart group")
+      ->delimiter(',');
+  c_run->add_option("--restart", run.restart,
+                    "continue from a state saved in FILE (its last, or the one at @T)")
+      ->type_name("FILE[@T]");
   c_run->footer(Footer("  openkrash run cases/section-drop.json -o results/section-drop.h5\n"
-                       "  openkrash run big.json -o big.h5 --max-output 50G     # allow a larger file\n"));
+                       "  openkrash run big.json -o big.h5 --max-output 50G     # allow a larger file\n"
+                       "  openkrash run m.json -o A.h5 --save-state 0.02,0.05   # save states to continue from\n"
+                       "  openkrash run m.json -o B.h5 --restart A.h5@0.05      # continue from one\n"));
 
   CheckArgs check;
   auto* c_check = app.add_subcommand("check", "validate a model, print its summary and stable dt");

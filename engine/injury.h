@@ -100,6 +100,16 @@ class ResponseOscillator {
   double response() const { return omega_ * omega_ * delta_; }
   double omega() const { return omega_; }
   double zeta() const { return zeta_; }
+  // The oscillator's history (δ, δ', previous input), for restarts.
+  struct History {
+    double delta, rate, a_prev;
+  };
+  History history() const { return {delta_, rate_, a_prev_}; }
+  void set_history(const History& h) {
+    delta_ = h.delta;
+    rate_ = h.rate;
+    a_prev_ = h.a_prev;
+  }
 
  private:
   double omega_, zeta_, dt_;

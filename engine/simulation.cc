@@ -1,5 +1,6 @@
 #include "engine/simulation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <cstdio>
@@ -8,6 +9,7 @@
 #include "engine/beam.h"
 #include "engine/fp_env.h"
 #include "engine/integrator.h"
+#include "engine/restart.h"
 
 namespace openkrash {
 namespace {
@@ -184,8 +186,34 @@ bool Simulation::CheckEnergy() {
   return true;
 }
 
-RunSummary RunSimulation(const Model& model, OutputSink* sink, const std::atomic<bool>* cancel) {
+std::vector<int64_t> SaveSteps(const Model& model, const std::vector<double>& times) {
+  const int64_t nsteps = std::max<int64_t>(1, std::llround(model.t_end / model.dt));
+  const int64_t every = std::max(1, model.output_every);
+  std::vector<int64_t> out;
+  for (double t : times) {
+    // The nearest output step: a multiple of output_every, or the last.
+    const int64_t k = std::clamp<int64_t>(std::llround(t / model.dt), 0, nsteps);
+    int64_t best = std::min<int64_t>(nsteps, every * std::llround(static_cast<double>(k) / every));
+    if (std::llabs(nsteps - k) < std::llabs(best - k)) best = nsteps;
+    out.push_back(best);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+RunSummary RunSimulation(const Model& model, OutputSink* sink, const std::atomic<bool>* cancel,
+                         const RunOptions& options) {
   Simulation sim(model);
+  if (options.restart) RestoreRunState(*options.restart, sim);
+  const int64_t k0 = sim.state().step;
+  const std::vector<int64_t> save = SaveSteps(model, options.save_times);
+  size_t next_save = std::lower_bound(save.begin(), save.end(), k0) - save.begin();
+  auto maybe_save = [&](int64_t k) {
+    if (!sink || next_save >= save.size() || save[next_save] != k) return;
+    sink->SaveState(sim.state().t, k, SaveRunState(sim));
+    ++next_save;
+  };
   std::vector<ChannelInfo> channels;
   std::vector<double> row;
   SampleScratch scratch;
@@ -198,12 +226,13 @@ RunSummary RunSimulation(const Model& model, OutputSink* sink, const std::atomic
   if (rows) {
     SampleChannels(model, sim.state(), sim.workspace(), sim.monitors(), channels, row.data(), &scratch);
     sink->Write(row.data());
-    sim.mutable_monitors().NoteOutputRow(0);
+    sim.mutable_monitors().NoteOutputRow(k0);
   }
+  maybe_save(k0);
   const int64_t nsteps = std::max<int64_t>(1, std::llround(model.t_end / model.dt));
   bool ok = true;
   RunSummary summary;
-  for (int64_t k = 1; k <= nsteps; ++k) {
+  for (int64_t k = k0 + 1; k <= nsteps; ++k) {
     if (cancel && cancel->load(std::memory_order_relaxed)) {
       sim.mutable_state().status = RunStatus::kInterrupted;
       summary.message = "interrupted at t = " + Num(sim.state().t) + " s";
@@ -219,6 +248,7 @@ RunSummary RunSimulation(const Model& model, OutputSink* sink, const std::atomic
       sink->Write(row.data());
       sim.mutable_monitors().NoteOutputRow(sim.state().step);
     }
+    if (out_step) maybe_save(k);
   }
   State& st = sim.mutable_state();
   if (st.status == RunStatus::kRunning) st.status = RunStatus::kFinished;

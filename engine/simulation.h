@@ -180,6 +180,11 @@ class OutputSink {
   virtual void WriteArray(const ChannelInfo& channel, const std::vector<double>& data) {
     (void)channel, (void)data;
   }
+  // A saved state (restart.h) at time t, integration step `step`, handed
+  // over right after that step's row. Default: dropped.
+  virtual void SaveState(double t, int64_t step, const std::vector<double>& state) {
+    (void)t, (void)step, (void)state;
+  }
   virtual void End(const Model& model, const RunSummary& summary) = 0;
 };
 
@@ -200,6 +205,7 @@ class Simulation {
   const State& state() const { return state_; }
   State& mutable_state() { return state_; }
   const Workspace& workspace() const { return ws_; }
+  Workspace& mutable_workspace() { return ws_; }
   const Monitors& monitors() const { return mon_; }
   Monitors& mutable_monitors() { return mon_; }
   const std::string& failure() const { return failure_; }
@@ -217,8 +223,23 @@ class Simulation {
 State MakeInitialState(const Model& model);
 Workspace MakeWorkspace(const Model& model);
 
+// What RunSimulation does beyond running the model from t = 0.
+struct RunOptions {
+  // Save the full state (restart.h) at the output step nearest each of
+  // these times (s), handing it to the sink (OutputSink::SaveState).
+  std::vector<double> save_times;
+  // Continue from this saved state instead of starting at t = 0; the rows
+  // written start at its time. RestoreRunState's std::invalid_argument
+  // propagates when it is not a state of this model.
+  const std::vector<double>* restart = nullptr;
+};
+
+// The integration steps RunSimulation saves at for `times` (sorted, unique).
+std::vector<int64_t> SaveSteps(const Model& model, const std::vector<double>& times);
+
 // Runs to t_end (or until `cancel` becomes true). `sink` may be null.
 RunSummary RunSimulation(const Model& model, OutputSink* sink,
-                         const std::atomic<bool>* cancel = nullptr);
+                         const std::atomic<bool>* cancel = nullptr,
+                         const RunOptions& options = RunOptions());
 
 }  // namespace openkrash

@@ -12,6 +12,8 @@ struct RunArgs {
   std::string model, output = "run.h5";
   std::string max_output, max_memory;  // sizes ("20G"); "" = the default limits
   bool quiet = false;
+  std::vector<double> save_state;  // --save-state T[,T...]
+  std::string restart;             // --restart FILE[@T]
 };
 struct CheckArgs {
   std::string model;

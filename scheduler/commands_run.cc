@@ -7,12 +7,15 @@
 #include "engine/compile_warnings.h"
 #include "engine/diagnostics.h"
 #include "engine/energy.h"
+#include "engine/restart.h"
 #include "engine/simulation.h"
 #include "scheduler/commands.h"
 #include "scheduler/model_loader.h"
 #include "scheduler/resource_guard.h"
+#include "scheduler/restart_file.h"
 #include "scheduler/run_writer.h"
 #include "scheduler/stop_signals.h"
+#include "scheduler/jsonc.h"
 
 namespace openkrash {
 namespace {
@@ -35,6 +38,20 @@ void PrintBalance(const Model& m) {
     std::printf("  deceleration along the flight path (no thrust): %.6g %s/s^2 (%.4g g)\n",
                 m.balance_path_deceleration, m.units.length.c_str(),
                 m.balance_path_deceleration / m.g_unit);
+}
+
+// Two model texts that differ at most in /run/t_end (a restarted run may
+// go on longer than the one that saved the state).
+bool SameModelButTEnd(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  try {
+    nlohmann::json ja = ParseJsonc(a, "saved"), jb = ParseJsonc(b, "model");
+    for (nlohmann::json* j : {&ja, &jb})
+      if (j->contains("run") && (*j)["run"].is_object()) (*j)["run"].erase("t_end");
+    return ja == jb;
+  } catch (const std::exception&) {
+    return false;
+  }
 }
 
 }  // namespace
@@ -79,6 +96,9 @@ class CommitUnlessInterrupted : public OutputSink {
   void WriteArray(const ChannelInfo& channel, const std::vector<double>& data) override {
     inner_->WriteArray(channel, data);
   }
+  void SaveState(double t, int64_t step, const std::vector<double>& state) override {
+    inner_->SaveState(t, step, state);
+  }
   void End(const Model& m, const RunSummary& s) override {
     if (s.status != RunStatus::kInterrupted) inner_->End(m, s);
   }
@@ -117,7 +137,14 @@ int CommandRun(const RunArgs& a) {
   ResourceLimits limits;
   limits.max_output = ParseSizeOption("--max-output", a.max_output);
   limits.max_memory = ParseSizeOption("--max-memory", a.max_memory);
-  const RunEstimate e = EstimateRun(m, /*time_histories=*/true);
+  RunEstimate e = EstimateRun(m, /*time_histories=*/true);
+  // Saved states (--save-state) are kept until the file is written and
+  // stored in it: each up to the whole state at t_end.
+  if (!a.save_state.empty()) {
+    const double states = static_cast<double>(SaveSteps(m, a.save_state).size()) * SavedStateBytesMax(m);
+    e.file_bytes += states;
+    e.memory_bytes += states;
+  }
   const Budget budget = MeasureBudget(a.output, limits);
   if (!a.quiet) {
     std::fprintf(stderr, "%s: estimate: up to %s to %s (%.0f rows x %d values), up to %s of memory\n",
@@ -127,13 +154,46 @@ int CommandRun(const RunArgs& a) {
   CheckBudget(a.model, "the run", e.file_bytes, e.memory_bytes, budget);
 
   if (!a.quiet) PrintBalance(m);
+  RunOptions run;
+  run.save_times = a.save_state;
+  for (double t : a.save_state) {
+    if (!std::isfinite(t) || t < 0 || t > m.t_end * (1 + 1e-12)) {
+      Diagnostics d;
+      d.Error("", "--save-state " + FormatValue(t) + ": the time must be within [0, t_end = " +
+                      FormatValue(m.t_end) + "] s");
+      throw InputError(a.model, d);
+    }
+  }
+  // --restart: the saved state and a check that it belongs to this model.
+  SavedState saved;
+  if (!a.restart.empty()) {
+    std::string saved_model;
+    saved = ReadSavedState(a.restart, &saved_model);
+    if (!SameModelButTEnd(saved_model, m.source_text))
+      std::cerr << a.model << ": warning: the model differs from the one that saved the state in "
+                << a.restart << "; the run continues from it with this model\n";
+    run.restart = &saved.values;
+  }
   RunWriterOptions opt;
   opt.model_file = a.model;
   opt.float64 = m.output_float64;
   if (!m.output_compression.empty()) ParseCodec(m.output_compression.c_str(), &opt.codec);
+  if (!a.restart.empty()) opt.restart_from = a.restart;
   H5RunWriter writer(a.output, opt);
   CommitUnlessInterrupted sink(&writer);
-  const RunSummary s = RunSimulation(m, &sink, StopSignals::flag());
+  RunSummary s;
+  try {
+    s = RunSimulation(m, &sink, StopSignals::flag(), run);
+  } catch (const std::invalid_argument& e) {
+    // RestoreRunState: a state of another model (before any file is made).
+    std::string file;
+    double t = 0;
+    bool has_t = false;
+    SplitRestartSpec(a.restart, &file, &t, &has_t);
+    Diagnostics d;
+    d.Error("", std::string("cannot continue ") + a.model + " from it: " + e.what());
+    throw InputError(file, d);
+  }
   if (s.status == RunStatus::kInterrupted) {
     std::fprintf(stderr, "%s: interrupted at t = %.6g s: nothing written to %s\n", a.model.c_str(), s.t_reached,
                  a.output.c_str());

@@ -121,6 +121,7 @@ void BuildRunFile(const RunFileContent& c, h5::File& f) {
   }
   if (!o.case_id.empty()) f.SetAttr("/", "case_id", o.case_id);
   if (!o.parameters_json.empty()) f.SetAttr("/", "parameters", o.parameters_json);
+  if (!o.restart_from.empty()) f.SetAttr("/", "restart_from", o.restart_from);
 
   // Dimension scales: time and components, then each kind's ids.
   const bool histories = o.time_histories && c.nrows > 0;
@@ -180,6 +181,8 @@ void BuildRunFile(const RunFileContent& c, h5::File& f) {
 
   f.WriteString("/provenance/model_json", c.source_text, "the model file as run");
   if (!c.warnings.empty()) f.SetAttr("/provenance", "warnings", c.warnings);
+  // Saved states (--save-state): float64, the model is /provenance/model_json.
+  WriteRestartGroup(f, c.saved_states);
 }
 
 h5::FileImage BuildRunFileImage(const RunFileContent& c, const std::string& name) {

@@ -13,6 +13,7 @@ namespace openkrash {
 size_t RunFileContent::bytes() const {
   size_t n = time.size() * 8 + rows32.size() * 4 + rows64.size() * 8 + source_text.size();
   for (const PostRun& p : post_run) n += p.data.size() * 8;
+  for (const SavedState& st : saved_states) n += st.values.size() * 8;
   return n;
 }
 
@@ -74,6 +75,10 @@ void H5RunWriter::WriteArray(const ChannelInfo& channel, const std::vector<doubl
   if (!c.options.time_histories) return;
   for (size_t k = 0; k < c.channels.size(); ++k)
     if (c.channels[k].path == channel.path) c.post_run.push_back({k, data});
+}
+
+void H5RunWriter::SaveState(double t, int64_t step, const std::vector<double>& state) {
+  content_->saved_states.push_back({t, step, state});
 }
 
 void H5RunWriter::End(const Model& /*model*/, const RunSummary& summary) {

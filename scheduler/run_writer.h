@@ -28,6 +28,7 @@
 #include "scheduler/atomic_file.h"
 #include "scheduler/chunk_filter.h"
 #include "scheduler/h5file.h"
+#include "scheduler/restart_file.h"
 
 namespace openkrash {
 
@@ -43,6 +44,7 @@ struct RunWriterOptions {
   std::string model_file;       // provenance
   std::string case_id;          // sweep case id, "" for a single run
   std::string parameters_json;  // sweep case parameters, "" for a single run
+  std::string restart_from;     // --restart FILE[@T] (root attribute), "" for a run from t = 0
   bool time_histories = true;   // false: ids, per-entity metrics, /summary and provenance only
   bool float64 = false;         // time histories as float64 (default float32)
   Codec codec = kDefaultCodec;
@@ -81,6 +83,9 @@ struct RunFileContent {
   };
   std::vector<PostRun> post_run;
   RunSummary summary;
+  // Saved states (--save-state), the /restart group: float64 whatever the
+  // output precision (restart_file.h).
+  std::vector<SavedState> saved_states;
 
   // Bytes held (for the writer's memory bound).
   size_t bytes() const;
@@ -118,6 +123,8 @@ class H5RunWriter : public OutputSink {
   void Begin(const Model& model, const std::vector<ChannelInfo>& channels) override;
   void Write(const double* row) override;
   void WriteArray(const ChannelInfo& channel, const std::vector<double>& data) override;
+  // Saved states (--save-state) go to the /restart group (restart_file.h).
+  void SaveState(double t, int64_t step, const std::vector<double>& state) override;
   void End(const Model& model, const RunSummary& summary) override;
   // True once End() has committed the file or handed it to the writer.
   bool done() const;

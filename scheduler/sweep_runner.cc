@@ -30,6 +30,7 @@
 #include "scheduler/progress.h"
 #include "scheduler/result_writer.h"
 #include "scheduler/run_file_reader.h"
+#include "scheduler/restart_file.h"
 #include "scheduler/run_writer.h"
 #include "scheduler/sweep_check.h"
 
@@ -77,6 +78,9 @@ class TimedSink : public OutputSink {
     const auto t0 = Clock::now();
     inner_->WriteArray(channel, data);
     seconds_ += SecondsSince(t0);
+  }
+  void SaveState(double t, int64_t step, const std::vector<double>& state) override {
+    inner_->SaveState(t, step, state);
   }
   void End(const Model& m, const RunSummary& s) override {
     if (s.status == RunStatus::kInterrupted) return;
@@ -173,6 +177,13 @@ std::string RecipeHash(const SweepPlan& plan) {
   // Added only when set, so that older directories keep their recipe.
   if (plan.precision) outputs["precision"] = *plan.precision;
   if (plan.compression) outputs["compression"] = *plan.compression;
+  // A restarted sweep's cases depend on the saved state's bytes (its file
+  // may be rewritten under the same name; the sweep hash covers the name).
+  if (plan.restart_state) {
+    const std::vector<double>& v = *plan.restart_state;
+    outputs["restart_state"] =
+        HashText(std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double)));
+  }
   return HashText(std::string("openkrash ") + kVersion + "\n" + plan.base_model.dump() + "\n" + outputs.dump());
 }
 
@@ -188,6 +199,11 @@ SweepPlan PlanSweepModel(const SweepSpec& spec) {
   plan.precision = spec.outputs.precision;
   plan.compression = spec.outputs.compression;
   plan.bisection = spec.IsBisection();
+  if (!spec.restart.empty()) {
+    plan.restart = spec.restart;
+    plan.restart_state =
+        std::make_shared<const std::vector<double>>(ReadSavedState(spec.restart, nullptr).values);
+  }
   plan.recipe_hash = RecipeHash(plan);
   return plan;
 }
@@ -338,9 +354,20 @@ CaseResult RunCase(const SweepPlan& plan, const CaseParams& params, const std::s
     }
 
     RunWriterOptions opt = CaseWriterOptions(*model, plan, pc, dir, writer);
+    opt.restart_from = plan.restart;
+    RunOptions run;
+    run.restart = plan.restart_state.get();
     H5RunWriter run_writer(CaseRunPath(dir, pc.id), opt);
     TimedSink sink(&run_writer);
-    const RunSummary s = RunSimulation(*model, &sink, cancel);
+    RunSummary s;
+    try {
+      s = RunSimulation(*model, &sink, cancel, run);
+    } catch (const std::invalid_argument& e) {
+      // RestoreRunState, before any file is made: the case's model does not
+      // take the saved state (another structure or dt).
+      if (!run.restart) throw;
+      return fail(kCaseInvalid, plan.restart + ": cannot continue this case from it: " + e.what());
+    }
     r.write_seconds = sink.seconds();
     r.seconds = SecondsSince(t0);
     if (s.status == RunStatus::kInterrupted || !run_writer.done()) {

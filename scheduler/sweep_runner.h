@@ -45,6 +45,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <unordered_set>
@@ -80,6 +81,9 @@ struct SweepPlan {
   std::optional<double> output_dt;  // outputs.output_dt, overrides /run/output_dt
   std::optional<std::string> precision;    // outputs.precision, overrides /run/output_precision
   std::optional<std::string> compression;  // outputs.compression, overrides /run/output_compression
+  // The saved state every case continues from (sweep "restart"), or null.
+  std::string restart;
+  std::shared_ptr<const std::vector<double>> restart_state;
   // Gridded sweeps: every case. Bisection envelopes: the combinations of the
   // `over` parameters (no search value); the search adds cases as it goes.
   CaseTable cases;

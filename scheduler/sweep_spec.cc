@@ -1,5 +1,7 @@
 #include "scheduler/sweep_spec.h"
 
+#include "scheduler/restart_file.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -21,9 +23,9 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-constexpr std::array<std::string_view, 11> kTopLevelKeys = {
+constexpr std::array<std::string_view, 12> kTopLevelKeys = {
     "schema",   "name",   "description", "model",    "parameters", "design",
-    "samples",  "seed",   "criteria",    "envelope", "outputs"};
+    "samples",  "seed",   "criteria",    "envelope", "outputs",    "restart"};
 constexpr std::array<std::string_view, 8> kParameterKeys = {
     "values", "range", "steps", "distribution", "mean", "sd", "base",
     "description"};
@@ -747,6 +749,30 @@ SweepSpec ParseSweep(const std::string& text,
   for (const char* key : {"name", "description"}) {
     if (doc.contains(key) && !doc[key].is_string()) {
       diags.Error(Child("", key), "must be a string, got " + Show(doc[key]));
+    }
+  }
+
+  // Every case continues from a saved state (restart_file.h): "FILE[@T]"
+  // relative to the sweep file's directory; it must hold such a state.
+  if (doc.contains("restart")) {
+    if (!doc["restart"].is_string() || doc["restart"].get<std::string>().empty()) {
+      diags.Error("/restart", "must be \"FILE\" or \"FILE@T\" (a run file with saved states), got " +
+                                  Show(doc["restart"]));
+    } else {
+      namespace fs = std::filesystem;
+      std::string file;
+      double t = 0;
+      bool has_t = false;
+      SplitRestartSpec(doc["restart"].get<std::string>(), &file, &t, &has_t);
+      fs::path p(file);
+      if (p.is_relative() && !base_dir.empty()) p = fs::path(base_dir) / p;
+      s.restart = p.lexically_normal().string() + (has_t ? "@" + FormatValue(t) : "");
+      try {
+        ReadSavedState(s.restart, nullptr);
+      } catch (const InputError& e) {
+        for (const auto& item : e.diagnostics().items())
+          diags.Error("/restart", s.restart + ": " + item.message);
+      }
     }
   }
 

@@ -138,6 +138,9 @@ struct SweepSpec {
   Criteria criteria;
   std::optional<Envelope> envelope;
   Outputs outputs;
+  // "restart": every case continues from this saved state, "FILE[@T]" with
+  // FILE resolved against the sweep file's directory ("" = from t = 0).
+  std::string restart;
   nlohmann::json raw;        // the whole file as parsed (keys sorted)
   std::string ordered_text;  // the whole file as parsed, keys in file order
                              // (a dump: no comments, no layout)

@@ -61,6 +61,10 @@ GOOD_INLINE = {
       "parameters": {"pitch_deg": {"values": [0, 5]}},
       "outputs": {"time_histories": true, "precision": "float64", "compression": "deflate"}
     }""",
+    "restart from a saved state": """{
+      "schema": "openkrash.sweep/1", "model": "m.json", "restart": "approach.h5@0.5",
+      "parameters": {"/ground/friction": {"values": [0.2, 0.5]}}
+    }""",
     "centered with base and metric limits": """{
       "schema": "openkrash.sweep/1", "model": "m.json", "design": "centered",
       "parameters": {"pitch_deg": {"values": [-10, 0, 10], "base": 0}},
@@ -107,6 +111,8 @@ BAD = {
     "unknown outputs key": with_(outputs={"h5": True}),
     "unknown output precision": with_(outputs={"precision": "float16"}),
     "unknown compression": with_(outputs={"compression": "gzip"}),
+    "restart is not a string": with_(restart=3),
+    "empty restart": with_(restart=""),
 }
 # Not expressible in JSON Schema and left to the program: range lo >= hi,
 # list-design lengths, envelope names among the parameters, model existence.
