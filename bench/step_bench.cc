@@ -97,6 +97,119 @@ json GridModel(int side, const std::string& integrator, double dt) {
   return doc;
 }
 
+// A light airplane for the landing-gear and aerodynamics cost (issue 16):
+// a fuselage of n masses 0.5 m apart along x with two wing masses on spars
+// from its middle, resting on three ground contacts (nose under the first
+// fuselage mass, mains under the wings) and a tail bumper spring, rolling
+// at 30 m/s on level ground with friction 0.02, balanced at the start
+// (initial.balance). `parts`: 1 = the three contacts are oleo
+// struts with tires (metering pin on the nose, seal friction), else linear
+// springs of the tires' stiffness; 2 = an aerodynamic surface carries part
+// of the weight; 3 = both; 0 = neither.
+json AirplaneModel(int n, int parts, const std::string& integrator, double dt) {
+  json doc = Base("airplane " + std::to_string(n) + " parts " + std::to_string(parts), integrator, dt);
+  doc["gravity"] = 9.80665;
+  doc["initial"] = {{"velocity", {30.0, 0.0, 0.0}}, {"height", 0.0}, {"balance", true}};
+  doc["ground"] = {{"friction", 0.02}};  // rolling: braking at 0.3 g noses it over
+  for (int k = 0; k < n; ++k) {
+    json m = Mass("f" + std::to_string(k), k * kSpacing, -1.2, false);
+    m["mass"] = 100.0;
+    m["inertia"] = {20.0, 20.0, 20.0};
+    doc["masses"].push_back(m);
+  }
+  const std::string mid = "f" + std::to_string(n / 2);
+  for (int side : {-1, 1}) {
+    json w = {{"id", side < 0 ? "wing_l" : "wing_r"}, {"mass", 100.0}, {"inertia", {30.0, 10.0, 35.0}},
+              {"position", {(n / 2) * kSpacing, 2.0 * side, -1.5}}};
+    doc["masses"].push_back(w);
+  }
+  // Fuselage and spars a hundred times stiffer in bending than the chain's
+  // tubes: with those the wing spars fold under the gear loads.
+  auto stiff = [](json b) {
+    b["section"] = {{"E", 7.1e10}, {"G", 2.7e10}, {"A", 2e-3}, {"Iy", 2e-5}, {"Iz", 2e-5}, {"J", 4e-5}};
+    return b;
+  };
+  for (int k = 0; k + 1 < n; ++k)
+    doc["beams"].push_back(stiff(Beam("b" + std::to_string(k), "f" + std::to_string(k), "f" + std::to_string(k + 1))));
+  doc["beams"].push_back(stiff(Beam("spar_l", mid, "wing_l")));
+  doc["beams"].push_back(stiff(Beam("spar_r", mid, "wing_r")));
+  // The three tires touch the ground together.
+  doc["nodes"] = json::array({{{"id", "nose_pt"}, {"mass", "f0"}, {"offset", {0.0, 0.0, 0.3}}},
+                              {{"id", "main_l_pt"}, {"mass", "wing_l"}, {"offset", {0.0, 0.0, 0.6}}},
+                              {{"id", "main_r_pt"}, {"mass", "wing_r"}, {"offset", {0.0, 0.0, 0.6}}}});
+  doc["springs"] = json::array();
+  for (const char* at : {"nose_pt", "main_l_pt", "main_r_pt"}) {
+    json sp = {{"id", std::string(at).substr(0, std::string(at).size() - 3)}, {"at", at},
+               {"direction", "z"}, {"length", 0.4}};
+    if (parts & 1) {
+      sp.update({{"type", "oleo"}, {"piston_area", 0.004}, {"p0", 1.0e6}, {"v0", 0.0012}, {"stroke", 0.2},
+                 {"seal_friction", 150.0}, {"tire", {{"stiffness", 2e5}}}});
+      sp["orifice"] = std::string(at) == "nose_pt"
+                          ? json{{"cd", 0.7}, {"metering_pin", {{0.0, 5e-4}, {0.2, 2e-4}}}}
+                          : json{{"cd", 0.7}, {"area", 4e-4}};
+    } else {
+      sp["stiffness"] = 2e5;
+    }
+    doc["springs"].push_back(sp);
+  }
+  // A tail bumper under the last fuselage mass, the same in both variants.
+  doc["nodes"].push_back({{"id", "tail_pt"}, {"mass", "f" + std::to_string(n - 1)}, {"offset", {0.0, 0.0, 0.3}}});
+  doc["springs"].push_back({{"id", "tail"}, {"at", "tail_pt"}, {"direction", "z"}, {"length", 0.4},
+                            {"stiffness", 2e5}});
+  if (parts & 2)
+    doc["aero"] = {{"at", json::array({json::array({"wing_l", 0.4}), json::array({"wing_r", 0.4}),
+                                       json::array({mid, 0.2})})},
+                   {"reference_area", 10.0}, {"reference_chord", 1.4}, {"CL0", 0.2}, {"CL_alpha", 5.0},
+                   {"CD0", 0.03}, {"CD_alpha2", 0.5}, {"Cm0", 0.0}, {"Cm_alpha", -0.5}, {"Cm_q", -8.0}};
+  return doc;
+}
+
+const Model& GetAirplane(int n, int parts, const std::string& integrator) {
+  static std::map<std::tuple<int, int, std::string>, std::unique_ptr<Model>> cache;
+  auto key = std::make_tuple(n, parts, integrator);
+  auto it = cache.find(key);
+  if (it != cache.end()) return *it->second;
+  auto build = [&](double dt) {
+    return openkrash::CompileModelJson(AirplaneModel(n, parts, integrator, dt), "<bench>", "");
+  };
+  const Model probe = build(1e-6);
+  auto model = std::make_unique<Model>(build(0.25 * probe.dt_stable));
+  return *cache.emplace(key, std::move(model)).first->second;
+}
+
+// Per step, with and without gear and aerodynamics (`parts`); counters as BM_Step's,
+// plus the struts in contact at the end (the strut solve did run).
+void BM_Airplane(benchmark::State& state, const std::string& integrator) {
+  const int n = static_cast<int>(state.range(0));
+  const int parts = static_cast<int>(state.range(1));
+  const Model& model = GetAirplane(n, parts, integrator);
+  auto sim = std::make_unique<Simulation>(model);
+  int64_t k = 0;
+  int contact = 0;
+  for (auto _ : state) {
+    if (!sim->Step(++k % model.output_every == 0)) {
+      state.SkipWithError(sim->failure().c_str());
+      break;
+    }
+    // Every simulated second (30 m of runway) back to the start, untimed.
+    if (sim->state().t > 1.0) {
+      state.PauseTiming();
+      contact = 0;
+      for (const auto& sp : sim->state().h.springs) contact += sp.in_contact;
+      sim = std::make_unique<Simulation>(model);
+      state.ResumeTiming();
+    }
+  }
+  if (contact == 0)
+    for (const auto& sp : sim->state().h.springs) contact += sp.in_contact;
+  state.counters["masses"] = model.nmass;
+  state.counters["dt_us"] = model.dt * 1e6;
+  state.counters["in_contact"] = contact;
+  state.counters["t_per_beam"] = benchmark::Counter(
+      static_cast<double>(model.nbeam), benchmark::Counter::kIsIterationInvariantRate |
+                                            benchmark::Counter::kInvert);
+}
+
 // Models are compiled once per (shape, size, integrator) and kept: Google
 // Benchmark calls each benchmark function several times.
 const Model& GetModel(bool grid, int size, const std::string& integrator) {
@@ -154,6 +267,13 @@ int main(int argc, char** argv) {
                                           : std::vector<int>{10, 100, 1000, 10000};
       for (int n : sizes) b->Arg(n);
     }
+  }
+  for (const char* integrator : {"krash", "verlet"}) {
+    const std::string name = std::string("airplane/") + integrator;
+    auto* b = benchmark::RegisterBenchmark(name.c_str(), BM_Airplane, std::string(integrator));
+    b->ArgNames({"fuselage", "parts"})->Unit(benchmark::kMicrosecond);
+    for (int n : {8, 48})
+      for (int g : {0, 1, 2, 3}) b->Args({n, g});
   }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

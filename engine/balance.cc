@@ -37,6 +37,19 @@ class StaticProblem {
     const Vec3 v0 = free_.empty() ? Vec3::Zero() : m.init_v[free_[0]];
     relieve_ = !m.aero.empty() && v0.norm() > 0;
     if (relieve_) path_ = v0.normalized();
+    // The aerodynamic loads at the initial attitudes and velocities. They
+    // are held while the masses move: loads that followed the attitudes
+    // would couple yaw into side force through the drag, a direction
+    // nothing else resists, and Newton would not settle.
+    aero_F_.assign(free_.size(), Vec3::Zero());
+    aero_M_.assign(free_.size(), Vec3::Zero());
+    for (const AeroSurface& a : m.aero) {
+      const int r = a.ref_mass;
+      const AeroLoad L = SurfaceLoad(a, m.init_q[r].toRotationMatrix(), m.init_v[r], m.init_w_B[r]);
+      for (size_t k = 0; k < a.mass.size(); ++k)
+        for (size_t j = 0; j < free_.size(); ++j)
+          if (free_[j] == a.mass[k]) aero_F_[j] += a.fraction[k] * L.force_W, aero_M_[j] += a.fraction[k] * L.moment_W;
+    }
   }
 
   int size() const { return 6 * static_cast<int>(free_.size()); }
@@ -74,15 +87,9 @@ class StaticProblem {
       F[j] = m_.mass_m[i] * f_.a_W[i];
       M[j] = R * (m_.mass_I[i] * f_.dw_B[i]);
     }
-    // Aerodynamics at the flight condition (the evaluation above saw the
-    // structure at rest).
-    for (const AeroSurface& a : m_.aero) {
-      const int r = a.ref_mass;
-      const AeroLoad L = SurfaceLoad(a, ws_.R(r), m_.init_v[r], m_.init_w_B[r]);
-      for (size_t k = 0; k < a.mass.size(); ++k)
-        for (int j = 0; j < n; ++j)
-          if (free_[j] == a.mass[k]) F[j] += a.fraction[k] * L.force_W, M[j] += a.fraction[k] * L.moment_W;
-    }
+    // Aerodynamics of the flight condition as given (the evaluation above
+    // saw the structure at rest), held fixed.
+    for (int j = 0; j < n; ++j) F[j] += aero_F_[j], M[j] += aero_M_[j];
     a_path_ = 0;
     if (relieve_ && mass_ > 0) {
       for (int j = 0; j < n; ++j) a_path_ += F[j].dot(path_);
@@ -122,6 +129,7 @@ class StaticProblem {
   BodyRates f_;
   Histories base_, next_;
   std::vector<int> free_;
+  std::vector<Vec3> aero_F_, aero_M_;  // per free mass, ground axes
   double L_ = 1, mass_ = 0, a_path_ = 0;
   bool relieve_ = false;
   Vec3 path_ = Vec3::Zero();
@@ -135,40 +143,69 @@ BalanceReport SolveInitialBalance(Model& m) {
   BalanceReport rep;
   StaticProblem prob(m);
   const int n = prob.size();
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
-  Eigen::VectorXd r = prob.Residual(x);
   const double L = prob.length();
   // Unknowns scaled like the rows: translations by L, rotations as they are.
   Eigen::VectorXd scale(n);
   for (int k = 0; k < n; ++k) scale[k] = (k % 6) < 3 ? L : 1.0;
-  const double h = 1e-7;  // forward-difference step (scaled unknowns)
-  for (int it = 0; it < 60 && MaxAbs(r) > 1e-12; ++it) {
-    Eigen::MatrixXd J(n, n);
-    for (int k = 0; k < n; ++k) {
-      Eigen::VectorXd xk = x;
-      xk[k] += h * scale[k];
-      J.col(k) = (prob.Residual(xk) - r) / h;
+  const double h = 1e-6;  // difference step (scaled unknowns)
+  // The load at rest in the initial position: internal loads are zero
+  // there, so r(x) - (1 - λ) r(0) is the problem with the external loads
+  // scaled by λ, for continuation.
+  const Eigen::VectorXd r_zero = prob.Residual(Eigen::VectorXd::Zero(n));
+  // Newton at load factor λ from x; true when the largest residual is
+  // down to `accept` (g) and no step lowers it further.
+  auto newton = [&](Eigen::VectorXd& x, double lambda, double accept, int max_it) {
+    Eigen::VectorXd r = prob.Residual(x) - (1 - lambda) * r_zero;
+    for (int it = 0; it < max_it && MaxAbs(r) > 1e-12; ++it) {
+      Eigen::MatrixXd J(n, n);
+      // Central differences: a direction the loads depend on only to
+      // second order (a yaw of the reference mass of an aerodynamic
+      // surface) must come out null, not h times its curvature.
+      for (int k = 0; k < n; ++k) {
+        Eigen::VectorXd xp = x, xm = x;
+        xp[k] += h * scale[k];
+        xm[k] -= h * scale[k];
+        J.col(k) = (prob.Residual(xp) - prob.Residual(xm)) / (2 * h);
+      }
+      Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
+      cod.setThreshold(1e-8);
+      cod.compute(J);
+      const Eigen::VectorXd dx = -cod.solve(r);
+      // Backtracking (Armijo on |r|², what the least-squares step lowers).
+      const double r0 = r.squaredNorm();
+      bool moved = false;
+      for (double t = 1.0; t > 1e-4; t *= 0.5) {
+        const Eigen::VectorXd xt = x + t * dx.cwiseProduct(scale);
+        const Eigen::VectorXd rt = prob.Residual(xt) - (1 - lambda) * r_zero;
+        if (rt.squaredNorm() <= (1 - 1e-4 * t) * r0) {
+          x = xt;
+          r = rt;
+          moved = true;
+          break;
+        }
+      }
+      ++rep.iterations;
+      if (!moved) break;
     }
-    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
-    cod.setThreshold(1e-10);
-    cod.compute(J);
-    const Eigen::VectorXd dx = -cod.solve(r);
-    // Backtracking: accept the first fraction of the step that lowers the
-    // largest residual.
-    const double r0 = MaxAbs(r);
-    bool moved = false;
-    for (double t = 1.0; t > 1e-6; t *= 0.5) {
-      const Eigen::VectorXd xt = x + t * dx.cwiseProduct(scale);
-      const Eigen::VectorXd rt = prob.Residual(xt);
-      if (MaxAbs(rt) < r0) {
+    return MaxAbs(r) <= accept;
+  };
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  if (!newton(x, 1.0, kBalanceTolerance_g, 40)) {
+    // Too far from the start for Newton (a flexible structure, large
+    // deflections): load the structure in steps, halving a step that fails.
+    x.setZero();
+    double lambda = 0, step = 0.125;
+    while (lambda < 1 && step > 1e-3) {
+      const double target = std::min(1.0, lambda + step);
+      Eigen::VectorXd xt = x;
+      if (newton(xt, target, target < 1 ? 1e-8 : kBalanceTolerance_g, 30)) {
         x = xt;
-        r = rt;
-        moved = true;
-        break;
+        lambda = target;
+        step = std::min(0.25, 2 * step);
+      } else {
+        step *= 0.5;
       }
     }
-    rep.iterations = it + 1;
-    if (!moved) break;
   }
   prob.PerMass(x, &rep.residual_g, &rep.residual_rot_g);
   rep.path_deceleration = prob.path_deceleration();

@@ -9,8 +9,10 @@
 // Residual: the load on each free mass with every velocity zero, as the
 // engine's own force evaluation gives it (ComputeAccelerations from virgin
 // histories with Δt = 0: beams K q, springs on their loading curves, struts
-// static, friction unstretched), plus the aerodynamic load at the initial
-// velocities (lift depends on the flight condition):
+// static, friction unstretched), plus the aerodynamic load of the flight
+// condition as given (initial attitude and velocity), held fixed while the
+// masses move (the balance does not re-trim: a flying model needs a
+// trimmed attitude, else its pitching moment has no equilibrium):
 //     r_i = m_i a_i + F_aero,i,     ρ_i = I_i ω̇_i (ground axes) + M_aero,i.
 // Equilibrium is r = 0. With aerodynamic surfaces the resultant along the
 // initial velocity (drag less the weight's share along the path: no thrust
@@ -19,13 +21,17 @@
 // flight), while everything across the path and every moment must balance.
 //
 // Solution: Newton's method on the residual scaled to g (rows: r_i / (m_i g),
-// ρ_i / (m_i g L)), the Jacobian by forward differences of the force
+// ρ_i / (m_i g L)), the Jacobian by central differences of the force
 // evaluation, each step the minimum-norm least-squares solution (complete
 // orthogonal decomposition: directions nothing resists, such as sliding on
 // frictionless ground, stay where they are), with a backtracking line
-// search. Converged when every mass's residual acceleration is below
+// search. When Newton from the initial position fails (a flexible
+// structure with large deflections), the loads are applied in steps
+// (continuation on r(x) - (1 - λ) r(0), λ from 0 to 1, a step that fails
+// halved). Converged when every mass's residual acceleration is below
 // kBalanceTolerance_g; if the iteration stalls above it the model has no
-// static equilibrium (e.g. nothing holds it up) and Compile refuses it.
+// static equilibrium (e.g. nothing holds it up, or a spring meant to carry
+// it does not touch the ground) and Compile refuses it.
 // The committed histories of the final evaluation are the preloads the run
 // starts from (Model::init_histories).
 #include <string>

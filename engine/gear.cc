@@ -49,24 +49,23 @@ double TireSlope(const OleoStrut& g, const std::vector<Curve>& curves, double d)
 }
 
 // Root in [lo, hi] of a residual that falls monotonically, R(lo) > 0 >=
-// R(hi): Newton steps while they stay inside the bracket, halving
-// otherwise. `eval` returns R and sets *slope to dR/ds (<= 0, approximate).
+// R(hi), from `guess`: Newton steps while they stay inside the bracket,
+// halving otherwise; done when the Newton step is at round-off of s.
+// `eval` returns R and sets *slope to dR/ds (<= 0, approximate).
 template <class F>
-double FallingRoot(double lo, double hi, F&& eval) {
-  double s = 0.5 * (lo + hi);
+double FallingRoot(double lo, double hi, double guess, F&& eval) {
+  double s = guess > lo && guess < hi ? guess : 0.5 * (lo + hi);
   for (int it = 0; it < 100; ++it) {
     double slope = 0;
     const double r = eval(s, &slope);
+    if (r == 0) break;
     if (r > 0) lo = s;
     else hi = s;
-    if (r == 0 || hi - lo <= 4e-16 * std::max(1.0, std::abs(hi))) break;
-    double next = slope < 0 ? s - r / slope : 0.5 * (lo + hi);
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    // A Newton step that barely moves ends the search (converged).
-    if (std::abs(next - s) <= 1e-15 * std::max(1.0, std::abs(s))) {
-      s = next;
-      break;
-    }
+    const double step = slope < 0 ? -r / slope : 0.0;
+    if (slope < 0 && std::abs(step) <= 4e-16 * std::max(std::abs(s), 1e-9)) break;
+    if (hi - lo <= 4e-16 * std::max(1.0, std::abs(hi))) break;
+    double next = s + step;
+    if (!(slope < 0 && next > lo && next < hi)) next = 0.5 * (lo + hi);
     s = next;
   }
   return s;
@@ -117,7 +116,8 @@ double UpdateOleoStrut(const OleoStrut& g, const std::vector<Curve>& curves, dou
     };
     double slope0 = 0;
     const double hi = std::max({s0, delta, 0.0});
-    if (residual(0.0, &slope0) > 0) s1 = FallingRoot(0.0, hi, residual);
+    // From the stroke the last rate reaches: Newton then takes 2-3 steps.
+    if (residual(0.0, &slope0) > 0) s1 = FallingRoot(0.0, hi, s0 + g0.stroke_rate * dt, residual);
     r1 = stat ? 0.0 : (s1 - s0) / dt;
     dt1 = std::max(0.0, delta - s1);
     L = StrutAt(g, curves, s1, r1);
@@ -133,7 +133,7 @@ double UpdateOleoStrut(const OleoStrut& g, const std::vector<Curve>& curves, dou
         return -StrutAt(g, curves, s, r).total();
       };
       double slope0 = 0;
-      if (residual(0.0, &slope0) > 0) s_free = FallingRoot(0.0, s0, residual);
+      if (residual(0.0, &slope0) > 0) s_free = FallingRoot(0.0, s0, s0 + g0.stroke_rate * dt, residual);
     }
     if (delta > s_free) {
       // On the ground: the strut strokes with the penetration.

@@ -149,25 +149,35 @@ TEST_CASE("a flying model with all its lift on the wing is balanced with the fus
   CHECK(worst < 1e-6);
 }
 
-TEST_CASE("the balance trims an airplane: pitch for CL = W / qS and Cm = 0, drag relieved along the path",
+TEST_CASE("a trimmed airplane is balanced with its drag relieved along the path, an untrimmed one refused",
           "[balance][aero]") {
   const double V = 60, rho = 1.225, S = 16, c = 1.5, q = 0.5 * rho * V * V;
   const double CL0 = 0.2, CLa = 5.0, CD0 = 0.03, Cma = -1.0;
-  const double alpha = (1000 * kG / (q * S) - CL0) / CLa;
-  ModelSpec s = test::Spec(0.05, 1e-4, "krash", kG);
-  s.masses.push_back(test::Mass("plane", 1000, {0, 0, -100}, {1500, 2000, 3000}));
-  AeroSpec a;
-  a.at = {{"plane", 1.0}};
-  a.air_density = rho, a.reference_area = S, a.reference_chord = c;
-  a.CL0 = CL0, a.CL_alpha = CLa, a.CD0 = CD0, a.Cm0 = -Cma * alpha, a.Cm_alpha = Cma, a.Cm_q = -8;
-  a.path = "/aero";
-  s.aero.push_back(a);
-  s.initial.velocity = {V, 0, 0};
-  s.initial.balance = true;
-  const Model m = Compile(s);
-  const double pitch = Euler321FromQuat(m.init_q[0]).y();
-  CHECK(pitch == Approx(alpha).epsilon(1e-8));
+  const double alpha = (1000 * kG / (q * S) - CL0) / CLa;  // trim: lift = weight
+  auto plane = [&](double pitch) {
+    ModelSpec s = test::Spec(0.05, 1e-4, "krash", kG);
+    s.masses.push_back(test::Mass("plane", 1000, {0, 0, -100}, {1500, 2000, 3000}));
+    AeroSpec a;
+    a.at = {{"plane", 1.0}};
+    a.air_density = rho, a.reference_area = S, a.reference_chord = c;
+    a.CL0 = CL0, a.CL_alpha = CLa, a.CD0 = CD0, a.Cm0 = -Cma * alpha, a.Cm_alpha = Cma, a.Cm_q = -8;
+    a.path = "/aero";
+    s.aero.push_back(a);
+    s.initial.velocity = {V, 0, 0};
+    s.initial.pitch_deg = pitch / kDegToRad;
+    s.initial.balance = true;
+    return s;
+  };
+  const Model m = Compile(plane(alpha));
+  CHECK(m.balanced);
   CHECK(m.balance_path_deceleration == Approx(-q * S * CD0 / 1000).epsilon(1e-8));
+  // Two degrees off trim: lift and pitching moment have no equilibrium.
+  try {
+    Compile(plane(alpha + 2 * kDegToRad));
+    FAIL("accepted");
+  } catch (const InputError& e) {
+    CHECK_THAT(std::string(e.what()), Catch::Contains("/initial/balance: no static equilibrium found"));
+  }
 }
 
 TEST_CASE("the balance refuses a model that nothing holds up", "[balance][input]") {

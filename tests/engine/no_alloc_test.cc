@@ -212,6 +212,58 @@ ModelSpec SmallFrame(const std::string& integrator) {
   return s;
 }
 
+// The frame on rigid ground (a strut on soft ground is refused) with an
+// oleo strut and tire (metering pin, seal friction) under mass c and an
+// aerodynamic surface shared by a and b.
+ModelSpec GearAeroFrame(const std::string& integrator) {
+  ModelSpec s = SmallFrame(integrator);
+  s.ground.stiffness.reset();
+  SpringSpec gear;
+  gear.id = "gear";
+  gear.at = "c";
+  gear.length = 1.0;
+  gear.type = "oleo";
+  gear.friction = 0.3;
+  gear.path = "/springs/2";
+  OleoSpec o;
+  o.piston_area = 0.002, o.p0 = 1.2e6, o.v0 = 0.0008, o.stroke = 0.2, o.seal_friction = 100;
+  o.has_orifice = true, o.cd = 0.7, o.orifice_path = "/springs/2/orifice";
+  o.metering_pin = TablePoints{{0, 2e-4}, {0.1, 1.5e-4}, {0.2, 1e-4}};
+  o.has_tire = true, o.tire_stiffness = 2e5, o.tire_path = "/springs/2/tire";
+  gear.oleo = o;
+  s.springs.push_back(gear);
+  AeroSpec a;
+  a.at = {{"a", 0.6}, {"b", 0.4}};
+  a.reference_area = 2, a.reference_chord = 0.5;
+  a.CL0 = 0.3, a.CL_alpha = 5, a.CD0 = 0.05, a.CD_alpha2 = 0.5, a.Cm0 = 0.01, a.Cm_alpha = -0.5, a.Cm_q = -5;
+  a.path = "/aero";
+  s.aero.push_back(a);
+  return s;
+}
+
+TEST_CASE("Simulation::Step() never allocates with an oleo strut, a tire and aerodynamics", "[alloc][gear][aero]") {
+  for (const char* integrator : {"krash", "verlet"}) {
+    INFO("integrator " << integrator);
+    const Model model = Compile(GearAeroFrame(integrator));
+    Simulation sim(model);
+    bool ok = true;
+    const long n = CountAllocations([&] {
+      for (int k = 1; k <= 400 && ok; ++k) {
+        ok = sim.Step();
+        if (ok && k % model.output_every == 0) ok = sim.CheckEnergy();
+      }
+    });
+    REQUIRE(ok);
+    CHECK(n == 0);
+    // The strut stroked with its tire, and the aerodynamic loads did work.
+    const SpringState& g = sim.state().h.springs[2];
+    CHECK(g.gear.max_stroke > 0);
+    CHECK(g.gear.tire_work > 0);
+    CHECK(g.gear.orifice_work > 0);
+    CHECK(sim.state().work_external != 0);
+  }
+}
+
 TEST_CASE("the allocation counter sees an explicit operator new", "[alloc]") {
   const long n = CountAllocations([] {
     void* p = ::operator new(24);
