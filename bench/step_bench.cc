@@ -200,8 +200,11 @@ void BM_Airplane(benchmark::State& state, const std::string& integrator) {
       state.ResumeTiming();
     }
   }
+  int stroking = 0;
+  for (const auto& sp : sim->state().h.springs) stroking += sp.gear.stroke > 0;
   if (contact == 0)
     for (const auto& sp : sim->state().h.springs) contact += sp.in_contact;
+  state.counters["stroking"] = stroking;  // struts off their extension stop
   state.counters["masses"] = model.nmass;
   state.counters["dt_us"] = model.dt * 1e6;
   state.counters["in_contact"] = contact;

@@ -477,3 +477,91 @@ TEST_CASE("bad oleo struts are refused with the path of the value", "[gear][inpu
 
 }  // namespace
 }  // namespace openkrash
+
+namespace openkrash {
+namespace {
+
+// The strut drop with a tire and a lifting surface, every number written in
+// the unit system `units` (defaults left to Compile: p_atm, oil density,
+// seal velocity, air density, gravity).
+ModelSpec LandingIn(const std::string& units) {
+  double L = 1, F = 1;  // one length / force unit in m / N
+  if (units == "in-lbf-s") L = 0.0254, F = 0.45359237 * 9.80665;
+  if (units == "mm-t-s") L = 1e-3, F = 1.0;
+  const double M = F / L;  // mass unit (force s² / length) in kg
+  ModelSpec s;
+  s.file = "units.json";
+  s.units = units;
+  s.run.dt = 1e-5, s.run.output_dt = 1e-4, s.run.t_end = 0.15;
+  s.initial.velocity = {20 / L, 0, 2.5 / L};
+  s.initial.height = 0.0;
+  MassSpec m;
+  m.id = "body";
+  m.mass = 1000 / M;
+  m.inertia = {300 / (M * L * L), 500 / (M * L * L), 600 / (M * L * L)};
+  m.path = "/masses/0";
+  m.position.xyz = {0, 0, -1.0 / L};
+  m.position.path = "/masses/0/position";
+  s.masses.push_back(m);
+  SpringSpec g;
+  g.id = "gear";
+  g.at = "body";
+  g.length = 0.8 / L;
+  g.type = "oleo";
+  g.friction = 0.1;
+  g.path = "/springs/0";
+  OleoSpec o;
+  o.piston_area = 0.01 / (L * L), o.p0 = 1.5e6 * L * L / F, o.v0 = 0.004 / (L * L * L), o.stroke = 0.3 / L;
+  o.seal_friction = 500 / F;
+  o.has_orifice = true, o.cd = 0.7, o.orifice_path = "/springs/0/orifice";
+  o.metering_pin = TablePoints{{0, 9e-4 / (L * L)}, {0.3 / L, 4e-4 / (L * L)}};
+  o.has_tire = true, o.tire_stiffness = 4e5 * L / F, o.tire_path = "/springs/0/tire";
+  g.oleo = o;
+  s.springs.push_back(g);
+  AeroSpec a;
+  a.at = {{"body", 1.0}};
+  a.reference_area = 8 / (L * L), a.reference_chord = 1.2 / L;
+  a.CL0 = 0.3, a.CL_alpha = 4.5, a.CD0 = 0.03, a.Cm_alpha = -0.5, a.Cm_q = -6;
+  a.path = "/aero";
+  s.aero.push_back(a);
+  return s;
+}
+
+TEST_CASE("a strut landing with lift gives the same physical answer in SI, in-lbf-s and mm-t-s", "[gear][aero][units]") {
+  struct Result {
+    double stroke, force, z, pitch;
+  };
+  auto run = [](const std::string& units) {
+    double L = 1, F = 1;
+    if (units == "in-lbf-s") L = 0.0254, F = 0.45359237 * 9.80665;
+    if (units == "mm-t-s") L = 1e-3, F = 1.0;
+    const Model m = Compile(LandingIn(units));
+    Simulation sim(m);
+    Result r{0, 0, 0, 0};
+    const int64_t n = std::llround(m.t_end / m.dt);
+    for (int64_t k = 0; k < n; ++k) {
+      REQUIRE(sim.Step());
+      const SpringState& sp = sim.state().h.springs[0];
+      r.stroke = std::max(r.stroke, sp.gear.stroke * L);
+      r.force = std::max(r.force, sp.force * F);
+    }
+    r.z = sim.state().y.p_W[0].z() * L;
+    r.pitch = Euler321FromQuat(sim.state().y.q_WB[0]).y();
+    return r;
+  };
+  const Result si = run("SI");
+  REQUIRE(si.stroke > 0.02);
+  for (const char* units : {"in-lbf-s", "mm-t-s"}) {
+    INFO(units);
+    const Result u = run(units);
+    // Round-off only: the unit conversions of the inputs (1e-16) grown by
+    // the run (contact and the strut's Newton solve).
+    CHECK(u.stroke == Approx(si.stroke).epsilon(1e-9));
+    CHECK(u.force == Approx(si.force).epsilon(1e-9));
+    CHECK(u.z == Approx(si.z).epsilon(1e-9));
+    CHECK(u.pitch == Approx(si.pitch).epsilon(1e-8).margin(1e-12));
+  }
+}
+
+}  // namespace
+}  // namespace openkrash
