@@ -2,6 +2,7 @@
 #include "engine/balance.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -41,6 +42,7 @@ class StaticProblem {
     // are held while the masses move: loads that followed the attitudes
     // would couple yaw into side force through the drag, a direction
     // nothing else resists, and Newton would not settle.
+    Colour();
     aero_F_.assign(free_.size(), Vec3::Zero());
     aero_M_.assign(free_.size(), Vec3::Zero());
     for (const AeroSurface& a : m.aero) {
@@ -76,7 +78,7 @@ class StaticProblem {
 
   // Scaled residual (g) at unknowns x; also leaves the evaluation's
   // committed histories in committed().
-  Eigen::VectorXd Residual(const Eigen::VectorXd& x) {
+  Eigen::VectorXd Residual(const Eigen::VectorXd& x, bool relieve = true) {
     Place(x);
     ComputeAccelerations(m_, 0.0, y_, base_, 0.0, next_, f_, ws_);
     const int n = static_cast<int>(free_.size());
@@ -91,7 +93,7 @@ class StaticProblem {
     // saw the structure at rest), held fixed.
     for (int j = 0; j < n; ++j) F[j] += aero_F_[j], M[j] += aero_M_[j];
     a_path_ = 0;
-    if (relieve_ && mass_ > 0) {
+    if (relieve && relieve_ && mass_ > 0) {
       for (int j = 0; j < n; ++j) a_path_ += F[j].dot(path_);
       a_path_ /= mass_;
       for (int j = 0; j < n; ++j) F[j] -= m_.mass_m[free_[j]] * a_path_ * path_;
@@ -104,6 +106,43 @@ class StaticProblem {
       r.segment<3>(6 * j + 3) = (w / L_) * M[j];
     }
     return r;
+  }
+
+  // The Jacobian of Residual at x by central differences with step h on
+  // the scaled unknowns (scale). A mass's loads depend only on the masses
+  // its beams join (the aerodynamic loads are held), so masses whose
+  // neighbourhoods do not overlap are moved together: one pair of
+  // evaluations per colour and degree of freedom instead of per unknown.
+  // The relief along the flight path, which couples every mass, is
+  // applied to the columns afterwards (it is linear in the residual).
+  Eigen::MatrixXd Jacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& scale, double h) {
+    const int n = size();
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
+    for (int c = 0; c < ncolors_; ++c) {
+      for (int d = 0; d < 6; ++d) {
+        Eigen::VectorXd xp = x, xm = x;
+        for (size_t j = 0; j < free_.size(); ++j) {
+          if (color_[j] != c) continue;
+          xp[6 * j + d] += h * scale[6 * j + d];
+          xm[6 * j + d] -= h * scale[6 * j + d];
+        }
+        const Eigen::VectorXd dr = (Residual(xp, false) - Residual(xm, false)) / (2 * h);
+        for (size_t j = 0; j < free_.size(); ++j) {
+          if (color_[j] != c) continue;
+          for (int k : near_[j]) J.block<6, 1>(6 * k, 6 * j + d) = dr.segment<6>(6 * k);
+        }
+      }
+    }
+    if (relieve_ && mass_ > 0) {
+      // r_i -= path Σ_k (m_k / M) path·r_k on the translation rows.
+      for (int col = 0; col < n; ++col) {
+        double t = 0;
+        for (size_t k = 0; k < free_.size(); ++k)
+          t += m_.mass_m[free_[k]] / mass_ * path_.dot(J.block<3, 1>(6 * k, col));
+        for (size_t k = 0; k < free_.size(); ++k) J.block<3, 1>(6 * k, col) -= t * path_;
+      }
+    }
+    return J;
   }
 
   // Per free mass: translational residual |F| / (m g), and the rotational
@@ -123,12 +162,45 @@ class StaticProblem {
   }
 
  private:
+  // near_[j]: the free masses whose loads mass j's motion changes (itself
+  // and those its beams join); colour_: a distance-2 colouring, so no two
+  // masses of one colour change the loads of a common mass.
+  void Colour() {
+    const int n = static_cast<int>(free_.size());
+    std::vector<int> slot(m_.nmass, -1);
+    for (int j = 0; j < n; ++j) slot[free_[j]] = j;
+    near_.assign(n, {});
+    for (int j = 0; j < n; ++j) near_[j].push_back(j);
+    for (int b = 0; b < m_.nbeam; ++b) {
+      const int a = slot[m_.beam_mass_i[b]], c = slot[m_.beam_mass_j[b]];
+      if (a < 0 || c < 0) continue;
+      if (std::find(near_[a].begin(), near_[a].end(), c) == near_[a].end()) near_[a].push_back(c);
+      if (std::find(near_[c].begin(), near_[c].end(), a) == near_[c].end()) near_[c].push_back(a);
+    }
+    color_.assign(n, -1);
+    ncolors_ = 0;
+    std::vector<int> used;
+    for (int j = 0; j < n; ++j) {
+      used.clear();
+      for (int k : near_[j])
+        for (int l : near_[k])
+          if (color_[l] >= 0) used.push_back(color_[l]);
+      int c = 0;
+      while (std::find(used.begin(), used.end(), c) != used.end()) ++c;
+      color_[j] = c;
+      ncolors_ = std::max(ncolors_, c + 1);
+    }
+  }
+
   const Model& m_;
   Workspace ws_;
   BodyStates y_;
   BodyRates f_;
   Histories base_, next_;
   std::vector<int> free_;
+  std::vector<std::vector<int>> near_;
+  std::vector<int> color_;
+  int ncolors_ = 0;
   std::vector<Vec3> aero_F_, aero_M_;  // per free mass, ground axes
   double L_ = 1, mass_ = 0, a_path_ = 0;
   bool relieve_ = false;
@@ -157,16 +229,9 @@ BalanceReport SolveInitialBalance(Model& m) {
   auto newton = [&](Eigen::VectorXd& x, double lambda, double accept, int max_it) {
     Eigen::VectorXd r = prob.Residual(x) - (1 - lambda) * r_zero;
     for (int it = 0; it < max_it && MaxAbs(r) > 1e-12; ++it) {
-      Eigen::MatrixXd J(n, n);
       // Central differences: a direction the loads depend on only to
-      // second order (a yaw of the reference mass of an aerodynamic
-      // surface) must come out null, not h times its curvature.
-      for (int k = 0; k < n; ++k) {
-        Eigen::VectorXd xp = x, xm = x;
-        xp[k] += h * scale[k];
-        xm[k] -= h * scale[k];
-        J.col(k) = (prob.Residual(xp) - prob.Residual(xm)) / (2 * h);
-      }
+      // second order must come out null, not h times its curvature.
+      const Eigen::MatrixXd J = prob.Jacobian(x, scale, h);
       Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
       cod.setThreshold(1e-8);
       cod.compute(J);
