@@ -1,4 +1,4 @@
-// openkrash: the command line (SPEC §4). Each sub-command is a thin shell
+// openkrash: the command line (docs/command-line.md). Each sub-command is a thin shell
 // over the scheduler library, so MPI ranks, Slurm shards and a future HTTP
 // service can drive the same functions.
 #include <malloc.h>
@@ -15,7 +15,7 @@
 
 namespace {
 
-// The exit statuses, as every command's help ends (README "Exit status").
+// The exit statuses, as every command's help ends (docs/command-line.md, "Exit status").
 constexpr const char* kExitCodes =
     "\nExit status:\n"
     "  0    success\n"

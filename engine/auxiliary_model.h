@@ -1,5 +1,6 @@
 #pragma once
-// Model data of the auxiliary calculations (SPEC §1.11, issue 5): occupants
+// Model data of the auxiliary calculations (docs/method.md, "Auxiliary
+// results"; issue 5): occupants
 // (spinal DRI, Brinkley, HIC, SI), occupiable volumes, and which masses keep
 // a full-rate accelerometer history for the phaseless CFC filter. Filled by
 // CompileAuxiliary (compile_auxiliary.cc); read by Monitors (monitors.cc).

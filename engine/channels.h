@@ -127,7 +127,8 @@ int64_t ChannelRowWidth(const std::vector<ChannelInfo>& channels);
 void SampleChannels(const Model& model, const State& state, const Workspace& ws, const Monitors& mon,
                     const std::vector<ChannelInfo>& channels, double* row, SampleScratch* scratch = nullptr);
 
-// An id (any non-empty string, SPEC §1.14) as one name of a result path:
+// An id (any non-empty string, docs/model-format.md "The file") as one name
+// of a result path:
 // '%' and '/' are percent-encoded (%25, %2F) and the names "." and ".."
 // become %2E and %2E%2E, so an id never splits into two levels of a metric
 // name ("masses/fwd%2Fblock/peak_accel_g") or of a channel path

@@ -839,7 +839,8 @@ class Compiler {
     if (m_.curves.empty()) m_.curves.push_back(Curve());
   }
 
-  // Attitude, velocity and height of the whole model (SPEC §2).
+  // Attitude, velocity and height of the whole model (docs/model-format.md,
+  // "initial").
   void ApplyInitialConditions() {
     const InitialSpec& ic = spec_.initial;
     // Not built yet: refuse rather than run something else than asked.

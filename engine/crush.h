@@ -1,6 +1,6 @@
 #pragma once
 // External (ground) crush spring: compression only, elastic unloading,
-// permanent crush (SPEC §1.7).
+// permanent crush (docs/ground-contact.md; docs/curves.md, "Crush springs").
 //
 // d is the crush (tip penetration, >= 0 when in contact). With the largest
 // crush so far d_max and its load F_max = C(d_max):

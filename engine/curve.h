@@ -17,7 +17,7 @@
 // right-continuous there: Load(d_i) is the upper value f_{i+1}.
 //
 // Symmetry: a table whose points all have d >= 0 is mirrored for negative
-// deflection, F(-d) = -F(d) (SPEC §2); the origin is added when absent. A table
+// deflection, F(-d) = -F(d) (docs/curves.md); the origin is added when absent. A table
 // with points on both sides of 0 is used as given (unsymmetrical beam), and
 // FromPair joins a tension curve (used for d >= 0) and a compression curve
 // (used for d < 0).

@@ -66,7 +66,7 @@ inline std::string FormatValue(double v) {
   return o.str();
 }
 
-// Exit status for bad input (documented in the README).
+// Exit status for bad input (docs/command-line.md, "Exit status").
 inline constexpr int kExitBadInput = 2;
 
 }  // namespace openkrash

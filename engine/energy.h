@@ -1,5 +1,5 @@
 #pragma once
-// Energy balance (SPEC §1.10): E_TOT = KE + PE + SE + DE + CE + FE - EW is
+// Energy balance (docs/energy-balance.md): E_TOT = KE + PE + SE + DE + CE + FE - EW is
 // constant for exact integration. SE, DE, CE, FE and EW are accumulated
 // work integrals (trapezoid on each committed step), so E_TOT - E_TOT(0)
 // is the integrator's own error: the numerical damping of the krash scheme

@@ -1,5 +1,6 @@
 #pragma once
-// Filters for acceleration channels (SPEC §1.11): the KRASH first-order lag,
+// Filters for acceleration channels (docs/method.md, "Auxiliary results"):
+// the KRASH first-order lag,
 // applied online every integration step, and the SAE J211/1 channel frequency
 // class (CFC) filters, applied after the run to a whole sampled record.
 //

@@ -1,6 +1,6 @@
 #pragma once
-// Occupant injury criteria (SPEC §1.11): spinal DRI, the multi-axis Brinkley
-// dynamic response (DRX/DRY/DRZ and beta), HIC, the Gadd severity index and
+// Occupant injury criteria (docs/method.md, "Auxiliary results"): spinal
+// DRI, the multi-axis Brinkley dynamic response (DRX/DRY/DRZ and beta), HIC, the Gadd severity index and
 // the KRASH head-strike method. Every time history is sampled at a fixed dt;
 // accelerations are in g (g0 = 9.80665 m/s^2) unless stated.
 //

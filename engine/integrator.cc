@@ -144,7 +144,8 @@ void StepKrash(const Model& m, State& s, Workspace& ws) {
   // an O(Δt²) offset in the amplitude for the rest of the run (+0.17 % of
   // the energy at ω·Δt = 0.1); with this start the oscillator energy after
   // 16 periods is the characteristic root's 0.9835 at ω·Δt = 0.1 and
-  // 0.99998 at 0.01 (SPEC §1.9), whatever the initial phase.
+  // 0.99998 at 0.01 (docs/method.md, "Time integration"), whatever the
+  // initial phase.
   if (!s.has_prev) {
     for (int i = 0; i < n; ++i) {
       yp.p_W[i] = s.y.p_W[i] + h * s.y.v_W[i];

@@ -1,5 +1,5 @@
 #pragma once
-// Time integrators (SPEC §1.9).
+// Time integrators (docs/method.md, "Time integration").
 //
 // krash: the seed's modified predictor-corrector, applied to every state
 // variable u (position, attitude quaternion, velocity, angular velocity):

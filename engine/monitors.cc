@@ -1,5 +1,6 @@
 // Running results (simulation.h Monitors): what an analyst reads off a run,
-// computed from the motion and never fed back into it (SPEC §1.10, §1.11).
+// computed from the motion and never fed back into it (docs/method.md,
+// "Auxiliary results"; docs/energy-balance.md).
 //
 // Which acceleration. Every measure uses the accelerometer reading of a
 // mass: the specific force R_WB^T (a_W - g_W), body axes, zero in free fall

@@ -20,7 +20,8 @@ struct TableSpec {
   std::string path;
 };
 
-// A named curve (SPEC §1.3): a load-deflection table, a KR table, a standard
+// A named curve (docs/model-format.md "curves", docs/curves.md): a
+// load-deflection table, a KR table, a standard
 // curve with parameters, or a pair of one-sided curves.
 struct CurveSpec {
   std::string id;

@@ -1,4 +1,4 @@
-// Stable time-step estimate (SPEC §1.9).
+// Stable time-step estimate (docs/method.md, "Time integration").
 //
 // Each element's stiffness is linearised at t = 0 onto the six velocities
 // (v_W, w_W) of the masses it joins, K_e = Bᵀ K_q B, with B the map from

@@ -1,5 +1,6 @@
 #pragma once
-// Occupiable volumes (SPEC §1.11): the volume of a cabin region given by
+// Occupiable volumes (docs/method.md, "Auxiliary results"): the volume of a
+// cabin region given by
 // corner nodes, and the depth by which a point (a mass) has entered it.
 //
 // Three kinds, chosen from the corners by ClassifyCorners():

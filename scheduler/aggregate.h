@@ -1,5 +1,6 @@
 #pragma once
-// Aggregation of a sweep directory (SPEC §5, issue 7): every finished case
+// Aggregation of a sweep directory (docs/results-format.md, "Sweep
+// directories"; issue 7): every finished case
 // judged against the sweep's criteria, one table row per case, and the
 // envelopes, written to DIR/results.h5.
 //

@@ -1,4 +1,5 @@
-// `openkrash envelope DIR` and `openkrash query DIR ...` (SPEC §4, issue 7).
+// `openkrash envelope DIR` and `openkrash query DIR ...` (docs/command-line.md,
+// issue 7).
 // Exit status: 0 done, 2 bad input (not a sweep directory, a bad --where,
 // an unknown column or case), 1 anything else (an unreadable file).
 #include <sys/stat.h>

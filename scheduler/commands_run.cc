@@ -49,7 +49,7 @@ int CommandCheck(const CheckArgs& a) {
 namespace {
 
 // Forwards to the run writer, but an interrupted run commits nothing: the
-// writer's destructor then removes its temporary (README "Exit status").
+// writer's destructor then removes its temporary (docs/command-line.md, "Exit status").
 class CommitUnlessInterrupted : public OutputSink {
  public:
   explicit CommitUnlessInterrupted(H5RunWriter* inner) : inner_(inner) {}

@@ -1,5 +1,6 @@
 #pragma once
-// Survival criteria (SPEC §3 "criteria", issue 7): which summary metric each
+// Survival criteria (docs/sweep-format.md "Criteria", issue 7): which summary
+// metric each
 // limit applies to, and how one case is judged against them.
 //
 // Named criteria and the engine metric each reads (engine/metrics.h; one

@@ -1,5 +1,6 @@
 #pragma once
-// One sweep per result directory at a time (README "Sweeps"): RunSweep
+// One sweep per result directory at a time (docs/sweep-format.md, "Resuming
+// and case identity"): RunSweep
 // holds a flock(2) on DIR/.lock for as long as it runs, so a second
 // `openkrash sweep` on the same DIR stops at once with exit 2 and a message
 // naming the running one, instead of both writing cases and manifest.

@@ -1,5 +1,6 @@
 #pragma once
-// Survivability envelope along one search axis (SPEC §5, issue 7; seed
+// Survivability envelope along one search axis (docs/sweep-format.md
+// "Envelope", issue 7; seed
 // Figures 24-26): for one combination of the `over` parameters, the largest
 // value of the search parameter at which every criterion holds.
 //

@@ -1,6 +1,7 @@
 #pragma once
 // Sweep parameters -> model JSON. A sweep names what it varies either by an
-// impact condition (SPEC §3) or by a JSON Pointer into the model
+// impact condition (docs/sweep-format.md, "Parameters") or by a JSON
+// Pointer into the model
 // (json_pointer.h); this is the one place that says where each impact
 // condition lives in an openkrash.model/1 document:
 //
@@ -40,7 +41,7 @@ namespace openkrash {
 std::string ImpactConditionPointer(std::string_view name);
 
 // What a "scale:POINTER" parameter multiplies, at the value the pointer
-// names (SPEC §3: crush strength can be swept):
+// names (docs/sweep-format.md: crush strength can be swept):
 //   a number                          the number
 //   {"type": "load_deflection", "points": [[d, F], ...]}
 //                                     every load F; deflections stay

@@ -1,6 +1,7 @@
 #pragma once
 // JSON with comments: the model and sweep files allow // and /* */ comments
-// (SPEC §2). This is the one place that reads such a file, so every syntax
+// (docs/model-format.md, "The file"). This is the one place that reads
+// such a file, so every syntax
 // error reaches the user the same way: one line naming the file, the line and
 // column, and what the parser expected, e.g.
 //   cases/sweep.json:3:8: syntax error while parsing value - unexpected '}'

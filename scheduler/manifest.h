@@ -1,6 +1,6 @@
 #pragma once
 // DIR/manifest.json: what a sweep directory holds and where it came from
-// (SPEC §5). Written atomically (WriteTextAtomically) before the first case
+// (docs/results-format.md, "Sweep directories"). Written atomically (WriteTextAtomically) before the first case
 // runs, so a directory with case files always says which sweep made them:
 //
 //   {"schema": "openkrash.sweep-results/1", "identity": 2,
@@ -27,7 +27,7 @@
 // criteria and envelope with the results, so `openkrash envelope DIR` does
 // not need the sweep file.
 //
-// Identity (README "Resuming"). `sweep_hash` is the hash of the sweep file
+// Identity (docs/sweep-format.md, "Resuming and case identity"). `sweep_hash` is the hash of the sweep file
 // as parsed, keys in file order (comments and layout are not changes, a
 // reordering of parameters is, since it reorders and resamples the design):
 // a directory made by another sweep is refused unless --force. The recipe

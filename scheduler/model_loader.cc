@@ -145,7 +145,8 @@ class Reader {
     }
     return &*it;
   }
-  // An id: strings, or numbers (written back as text) — SPEC §1.14. The
+  // An id: strings, or numbers (written back as text); docs/model-format.md,
+  // "The file". The
   // JSON reader has already refused control characters (jsonc.h).
   std::string Id(const json& obj, const std::string& path) {
     auto it = obj.find("id");

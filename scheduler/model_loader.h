@@ -1,5 +1,6 @@
 #pragma once
-// Model files (openkrash.model/1, SPEC §2): JSON with comments -> Spec ->
+// Model files (openkrash.model/1, docs/model-format.md): JSON with comments
+// -> Spec ->
 // Model. This layer checks JSON types and keys (unknown keys are errors: a
 // mistyped "dampng_ratio" must not silently become the default); values are
 // checked by Compile(). Both collect every problem first and throw one

@@ -1,5 +1,6 @@
 #pragma once
-// `openkrash query DIR WHAT ...` (SPEC §4, issue 7): read a sweep directory
+// `openkrash query DIR WHAT ...` (docs/command-line.md, issue 7): read a
+// sweep directory
 // and print tables as aligned text, CSV or JSON.
 //
 //   cases [--where EXPR] [--columns a,b,...]   rows of DIR/results.h5 /cases

@@ -1,6 +1,6 @@
 #pragma once
 // Guards against a run or a sweep that would fill the disk or the memory
-// (README "Output size"). Before anything is written, the output bytes and
+// (docs/command-line.md, "Output size"). Before anything is written, the output bytes and
 // the peak memory are estimated from the compiled model and the case count,
 // printed, and compared with limits that scale with what the machine has:
 //

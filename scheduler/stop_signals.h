@@ -1,5 +1,6 @@
 #pragma once
-// SIGINT and SIGTERM as a stop request (README "Exit status": 130): while a
+// SIGINT and SIGTERM as a stop request (docs/command-line.md, "Exit status":
+// 130): while a
 // StopSignals lives, either signal sets StopRequested() instead of killing
 // the process, so a run or a sweep stops between steps, commits nothing
 // partial and removes its temporaries. A second signal takes the default

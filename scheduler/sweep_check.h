@@ -1,8 +1,8 @@
 #pragma once
 // Checks of a sweep that need its model compiled. RunSweep makes them
 // before it touches the result directory, so a sweep that could only fail
-// is refused with exit 2 and leaves no directory behind (README "Exit
-// status"):
+// is refused with exit 2 and leaves no directory behind (docs/command-line.md,
+// "Exit status"):
 //
 //   - the base model compiles, alone or with the first case's values (a
 //     value that every case overrides may be a placeholder in the base);

@@ -134,7 +134,8 @@ RunWriterOptions CaseWriterOptions(const Model& model, const SweepPlan& plan, co
       f.id = pc.id;
       f.status = kCaseError;
       // The disk, a quota or a file-size limit: nothing about the case, so
-      // the next sweep runs it again (README "Resuming and case identity").
+      // the next sweep runs it again (docs/sweep-format.md, "Resuming and
+      // case identity").
       f.transient = true;
       f.message = "I/O error: cannot write the run file: " + error;
       spdlog::error("sweep: case {}: {}", pc.id, f.message);

@@ -1,5 +1,6 @@
 #pragma once
-// The sweep runner (SPEC §3-§5): from a sweep file to one result file per
+// The sweep runner (docs/sweep-format.md, docs/results-format.md): from a
+// sweep file to one result file per
 // case in DIR/cases/, using every core, surviving interruption.
 //
 // Three separable stages, so that an MPI rank or a Slurm shard can take a
@@ -165,7 +166,8 @@ std::unordered_set<std::string> ListFinishedCases(const std::string& dir);
 // it is not finished. Throws h5::Error if the run file cannot be read.
 std::optional<CaseResult> ReadCaseResult(const std::string& dir, const std::string& id);
 
-// Which recorded cases the next sweep runs again (README "Resuming"):
+// Which recorded cases the next sweep runs again (docs/sweep-format.md,
+// "Resuming and case identity"):
 // failures recorded as transient (out of memory, I/O errors) always; with
 // `retry_failed` also invalid, error and diverged cases. One directory scan,
 // plus reading the failure records (and, with retry_failed, every run

@@ -1,5 +1,6 @@
 #pragma once
-// The sweep file (schema "openkrash.sweep/1", SPEC §3): which model, which
+// The sweep file (schema "openkrash.sweep/1", docs/sweep-format.md): which
+// model, which
 // parameters to vary and how, the survival criteria, the envelope to build
 // and what to keep. ParseSweep checks everything it can before a single case
 // runs and reports every problem at once, each with the JSON Pointer of the
@@ -23,7 +24,8 @@
 // A parameter named "scale:POINTER" multiplies what the pointer names by its
 // value (impact_conditions.h says how a curve is scaled).
 //
-// Criteria: the four named limits of SPEC §3, each optional and > 0, and a
+// Criteria: the four named limits of docs/sweep-format.md ("Criteria"), each
+// optional and > 0, and a
 // general list "metrics": [{"metric": NAME, "max": X}, {"metric": NAME,
 // "min": Y}, ...] for any summary metric (an entry may hold both min and max).
 //

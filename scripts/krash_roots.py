@@ -4,7 +4,7 @@ oscillator x'' = -w^2 x, evaluated twice per step (PECE, what OpenKRASH runs:
 u_p = u(t-dt) + 2 dt u'(t); u'(t+dt) = f(u_p); u_c = u(t) + dt/2 (u'(t+dt) +
 u'(t)); u(t+dt) = 0.8 u_c + 0.2 u_p; then f(u(t+dt)) for the next step) and
 once (PEC: the next step reuses f(u_p)). Prints the largest root magnitude
-and the energy ratio after 16 periods. PECE gives SPEC 1.9's figures (0.984
+and the energy ratio after 16 periods. PECE gives the figures of docs/method.md (0.984
 at w dt = 0.1, 0.99998 at 0.01, stable to 1.5); PEC does not, which is why a
 KRASH step costs two force evaluations.
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Soak test of a sweep's exactly-once guarantee (README "Resuming and case
-# identity"); not part of CI. Starts a sweep, SIGKILLs it at a random moment,
+# Soak test of a sweep's exactly-once guarantee (docs/sweep-format.md,
+# "Resuming and case identity"); not part of CI. Starts a sweep, SIGKILLs it at a random moment,
 # starts it again, ROUNDS times (default 20); then lets it finish and checks
 # that every case of the manifest has exactly one file, that nothing else is
 # in DIR/cases, that every case file and results.h5 open (h5py) and say

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Closed forms of ground contact: the half-sine pulse of a linear spring and
-the crush depth of an elastic-perfectly plastic spring (README "Model files", springs).
+the crush depth of an elastic-perfectly plastic spring (docs/model-format.md, "springs").
 
 A 100 kg mass falls at 20 ft/s (6.096 m/s) onto a ground spring along the
 ground normal, gravity on, at two time steps. Every reference is computed

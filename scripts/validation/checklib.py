@@ -118,7 +118,7 @@ def energy_checks(run):
         dec = float(np.min(np.diff(e))) if len(e) > 1 else 0.0
         # float32 storage: a step back of a few ulp of the value is storage round-off.
         tol = 4 * np.finfo(np.float32).eps * max(1.0, float(np.max(np.abs(e))))
-        rows.append((f"{k} never decreases (smallest step)", ">= 0", "energy balance (README)",
+        rows.append((f"{k} never decreases (smallest step)", ">= 0", "docs/energy-balance.md",
                      f"{dec:.3g} J", "", dec >= -tol))
     bad = nan_free(run)
     rows.append(("datasets holding NaN or inf", "0", "issue 17", str(len(bad)), ", ".join(bad[:3]), not bad))

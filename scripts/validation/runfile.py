@@ -6,7 +6,7 @@ file. Two layouts are read:
 
   openkrash.run/1   one group per entity: /masses/<id>/position (nt, 3),
                     /beams/<id>/strain_energy, /springs/<id>/crush, ...
-  openkrash.run/2   one array per entity type (README "Results"):
+  openkrash.run/2   one array per entity type (docs/results-format.md):
                     /masses/position (nt, n_mass, 3) with the ids in
                     /masses/mass, /beams/SE (nt, n_beam), ...
 
@@ -60,7 +60,7 @@ def _scalar(v):
 
 
 def _encode_id(i):
-    # README "Results": ids with '/' or '%' (and '.', '..') are percent-encoded.
+    # docs/results-format.md, "Metric names": ids with '/' or '%' (and '.', '..') are percent-encoded.
     if i in (".", ".."):
         return "".join(f"%{ord(c):02X}" for c in i)
     return i.replace("%", "%25").replace("/", "%2F")

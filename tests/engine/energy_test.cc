@@ -1,4 +1,4 @@
-// Energy balance (engine/energy.h, SPEC §1.10): E_TOT = KE + PE + SE + DE +
+// Energy balance (engine/energy.h, docs/energy-balance.md): E_TOT = KE + PE + SE + DE +
 // CE + FE - EW stays constant. Models are built as ModelSpec in C++ and
 // compiled; each claim runs at two time steps and, where it matters, with
 // both integrators.
@@ -137,7 +137,7 @@ TEST_CASE("a linear drop without dissipation conserves E_TOT with CE as the stor
   const Model model = Compile(s);
   const Balance b = RunBalance(model);
   // 1e-4 of KE0: the krash scheme loses ~1e-6 per period at ω dt = 0.01
-  // (SPEC §1.9); the trapezoid of F dδ on a linear spring is exact.
+  // (docs/method.md); the trapezoid of F dδ on a linear spring is exact.
   CHECK(b.drift_max < 1e-4 * b.start.KE);
   CHECK(b.end.DE == 0);
   CHECK(b.end.FE == 0);

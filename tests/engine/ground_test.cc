@@ -1,4 +1,4 @@
-// Ground contact (engine/ground.cc, SPEC §1.7) against closed forms.
+// Ground contact (engine/ground.cc, docs/ground-contact.md) against closed forms.
 //
 // Every model is built as a ModelSpec in C++ (engine tests link only the
 // engine) and compiled; each physics claim runs at two time steps

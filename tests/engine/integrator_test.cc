@@ -1,6 +1,6 @@
 // The krash predictor-corrector against its own characteristic equation.
 //
-// For y' = λ y and z = λ Δt the scheme of SPEC §1.9 is the recurrence
+// For y' = λ y and z = λ Δt the scheme of docs/method.md is the recurrence
 //   y_{n+1} = A y_n + B y_{n-1},  A = 0.8 (1 + z/2) + 2z (0.2 + 0.4 z),
 //                                 B = 0.2 + 0.4 z,
 // whose principal root ρ(z) ≈ e^z sets the amplitude: after N steps the
@@ -68,7 +68,7 @@ TEST_CASE("krash scheme loses oscillator energy as its characteristic root predi
     // within a few 1e-5 of the loss (the trapezoid strain energy and
     // ½ m v² differ from the mode's norm by O((wdt)^3) within a period).
     CHECK(std::abs((1 - ratio) - (1 - predicted)) < 0.01 * (1 - predicted) + 1e-6);
-    if (wdt == 0.1) CHECK(ratio == Approx(0.9835).epsilon(5e-4));  // SPEC: 0.984
+    if (wdt == 0.1) CHECK(ratio == Approx(0.9835).epsilon(5e-4));  // docs/method.md: 0.984
     // The loss is the integrator's share of the balance: E_TOT drifts by it.
     CHECK((e.total - ComputeEnergy(m, Simulation(m).state()).total) / E0 ==
           Approx(ratio - 1).margin(1e-6));

@@ -12,8 +12,8 @@ validation scripts' run-file reader (scripts/validation/runfile.py).
    from /energy/total), and damping work DE and friction work FE never
    decreasing, not even by round-off (docs/energy-balance.md).
 4. runfile.py reads a layout /1 file (one written by the engine) the same
-   as h5py does directly, and a synthetic layout /2 file (docs: README
-   "Results", one array per entity type) built here.
+   as h5py does directly, and a synthetic layout /2 file (docs/results-format.md:
+   one array per entity type) built here.
 
 Plain script: /usr/bin/python3, prints "N passed, M failed", exits 1 if any
 failed.

@@ -26,7 +26,7 @@ def load_jsonc(text):
     return json.loads(strip_comments(text))
 
 
-SPEC_EXAMPLE = """{
+DOC_EXAMPLE = """{
   "schema": "openkrash.sweep/1",
   "model": "../cases/helicopter.json",
   "parameters": {
@@ -44,7 +44,7 @@ SPEC_EXAMPLE = """{
 }"""
 
 GOOD_INLINE = {
-    "spec example": SPEC_EXAMPLE,
+    "docs/sweep-format.md example": DOC_EXAMPLE,
     "latin hypercube with distributions": """{
       "schema": "openkrash.sweep/1", "model": "m.json",  /* block comment */
       "design": "latin_hypercube", "samples": 100, "seed": 7,

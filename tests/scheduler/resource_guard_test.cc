@@ -1,4 +1,4 @@
-// Output and memory guards (issue 15, README "Output size"): estimates are
+// Output and memory guards (issue 15, docs/command-line.md "Output size"): estimates are
 // upper bounds of what is written, a run or a sweep over the limit is
 // refused before anything is written, and a huge design neither fills the
 // memory nor ignores SIGINT.

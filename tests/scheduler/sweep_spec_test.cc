@@ -41,7 +41,7 @@ const fs::path& Scratch() {
 
 std::string SweepsDir() { return (Scratch() / "sweeps").string(); }
 
-const char* kSpecExample = R"({
+const char* kDocExample = R"({
   "schema": "openkrash.sweep/1",
   "model": "../cases/helicopter.json",
   "parameters": {
@@ -102,9 +102,9 @@ std::string Dump(const Diagnostics& d) {
     CHECK(Has(d_, path, words));                  \
   } while (0)
 
-TEST_CASE("the SPEC example parses with every field, parameters in file order",
+TEST_CASE("the docs/sweep-format.md example parses with every field, parameters in file order",
           "[sweep_spec]") {
-  SweepSpec s = Parse(kSpecExample);
+  SweepSpec s = Parse(kDocExample);
   CHECK(s.file == "sweeps/test.json");
   CHECK(s.model_path == (Scratch() / "cases" / "helicopter.json").string());
   REQUIRE(s.parameters.size() == 4);
@@ -136,7 +136,7 @@ TEST_CASE("the SPEC example parses with every field, parameters in file order",
   CHECK(s.outputs.time_histories);
   CHECK(s.outputs.output_dt == 1e-4);
   CHECK(s.raw["design"] == "full_factorial");
-  CHECK(s.text_hash == HashText(kSpecExample));
+  CHECK(s.text_hash == HashText(kDocExample));
 }
 
 TEST_CASE("defaults: full_factorial, seed 1, grid envelope, time histories on",
@@ -190,12 +190,12 @@ TEST_CASE("LoadSweepFile resolves the model against the sweep file's directory "
           "and fingerprints the file text",
           "[sweep_spec]") {
   fs::path file = Scratch() / "sweeps" / "spec.json";
-  std::ofstream(file) << kSpecExample;
+  std::ofstream(file) << kDocExample;
   SweepSpec s = LoadSweepFile(file.string());
   CHECK(s.file == file.string());
   CHECK(fs::equivalent(s.model_path, Scratch() / "cases" / "helicopter.json"));
-  CHECK(s.text_hash == HashText(kSpecExample));
-  std::ofstream(file) << kSpecExample << "\n// edited\n";
+  CHECK(s.text_hash == HashText(kDocExample));
+  std::ofstream(file) << kDocExample << "\n// edited\n";
   CHECK(LoadSweepFile(file.string()).text_hash != s.text_hash);
 }
 
@@ -458,7 +458,7 @@ TEST_CASE("a full factorial above the case limit is refused", "[sweep_spec]") {
                 "/parameters", "would give 100000000 cases");
 }
 
-TEST_CASE("the impact-condition list is the one of SPEC section 3",
+TEST_CASE("the impact-condition list is the one of docs/sweep-format.md",
           "[sweep_spec]") {
   for (const char* name : {"vertical_velocity", "longitudinal_velocity",
                            "lateral_velocity", "pitch_deg", "roll_deg", "yaw_deg",
