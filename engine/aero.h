@@ -1,5 +1,5 @@
 #pragma once
-// Aerodynamic loads from stability derivatives (SPEC §6 "aero", the seed's
+// Aerodynamic loads from stability derivatives ("aero", docs/gear-and-aero.md; the seed's
 // aerodynamic axes; docs/gear-and-aero.md).
 //
 // The angle of attack comes from the motion of the reference mass (the

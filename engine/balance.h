@@ -1,5 +1,5 @@
 #pragma once
-// Initial balance (SPEC §1.8, "initial": {"balance": true}; KRASH 85's
+// Initial balance ("initial": {"balance": true}; KRASH 85's
 // initial balance): start the model in static equilibrium, resting on its
 // springs and gear or flying with lift = weight, with its beams and springs
 // preloaded, so that nothing rings before the impact.

@@ -1001,7 +1001,7 @@ class Compiler {
     return std::abs(p.y()) <= 1e-9 * std::max(1.0, p.norm());
   }
 
-  // A half model (SPEC §6 "symmetry": "y=0"): the free masses on the plane
+  // A half model ("symmetry": "y=0", docs/gear-and-aero.md): the free masses on the plane
   // y = 0 are held in y, roll and yaw (ComputeAccelerations), which needs a
   // symmetric start. docs/gear-and-aero.md says what the user halves.
   void ApplySymmetry() {
@@ -1052,7 +1052,8 @@ class Compiler {
     m_.balance_path_deceleration = rep.path_deceleration;
   }
 
-  // Attitude, velocity and height of the whole model (SPEC §2).
+  // Attitude, velocity and height of the whole model (docs/model-format.md,
+  // "initial").
   void ApplyInitialConditions() {
     const InitialSpec& ic = spec_.initial;
     // Not built yet: refuse rather than run something else than asked.

@@ -1,6 +1,6 @@
 #pragma once
 // Landing gear: the oleo-pneumatic shock strut, a ground spring of
-// "type": "oleo" (SPEC §1.7, docs/gear-and-aero.md).
+// "type": "oleo" (docs/gear-and-aero.md).
 //
 // The strut hangs from its mass or node along the spring's push direction;
 // `length` reaches the bottom of the (unloaded) tire with the strut fully
@@ -11,10 +11,10 @@
 //   F_tire(d_t) = F_gas(s) + F_stop(s) + F_orifice(s, ṡ) + F_seal(ṡ)
 //
 //   F_gas     = A_p (p0 (V0 / (V0 - A_p s))^n - p_atm)
-//               p0 is the absolute gas pressure fully extended (SPEC §6); the
+//               p0 is the absolute gas pressure fully extended (docs/gear-and-aero.md); the
 //               atmosphere on the outside of the piston takes p_atm A_p off,
 //               so the load that holds the airplane up is the gauge pressure
-//               times A_p (set p_atm = 0 for the SPEC formula as written).
+//               times A_p (set p_atm = 0 for the textbook formula A_p p0 (V0/(V0 - A_p s))^n as written).
 //               Beyond the full stroke the gas stays at its full-stroke value.
 //   F_stop    = k_stop (s - stroke) beyond the full stroke: the bottoming of
 //               the strut, a stiff elastic element (energy stored, returned).

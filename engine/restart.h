@@ -1,5 +1,5 @@
 #pragma once
-// Restart (SPEC §1.12): the whole state of a running Simulation as one flat
+// Restart: the whole state of a running Simulation as one flat
 // array of doubles, and back, so that a run continued from it gives the
 // same bits as the run that saved it.
 //

@@ -20,7 +20,8 @@ struct TableSpec {
   std::string path;
 };
 
-// A named curve (SPEC §1.3): a load-deflection table, a KR table, a standard
+// A named curve (docs/model-format.md "curves", docs/curves.md): a
+// load-deflection table, a KR table, a standard
 // curve with parameters, or a pair of one-sided curves.
 struct CurveSpec {
   std::string id;
@@ -119,7 +120,7 @@ struct BeamSpec {
   std::string path;
 };
 
-// An oleo-pneumatic strut (spring "type": "oleo", gear.h): the SPEC §6
+// An oleo-pneumatic strut (spring "type": "oleo", gear.h): the docs/gear-and-aero.md
 // words, plus p_atm, stop_stiffness and seal_velocity.
 struct OleoSpec {
   std::optional<double> piston_area, p0, v0, n, stroke, hydraulic_area, oil_density;
@@ -168,7 +169,7 @@ struct VolumeSpec {
   std::string path;
 };
 
-// Aerodynamics from stability derivatives (SPEC §6, aero.h).
+// Aerodynamics from stability derivatives (docs/gear-and-aero.md, aero.h).
 struct AeroSpec {
   std::vector<std::pair<std::string, double>> at;  // masses and their shares
   std::optional<double> air_density, reference_area, reference_chord;
@@ -217,7 +218,7 @@ struct ModelSpec {
   std::string name;
   std::string units = "SI";
   std::optional<double> gravity;
-  std::string symmetry = "none";  // none | y=0 (a half model, SPEC §6)
+  std::string symmetry = "none";  // none | y=0 (a half model, docs/gear-and-aero.md)
   RunSpec run;
   InitialSpec initial;
   GroundSpec ground;
