@@ -98,31 +98,51 @@ int main(int argc, char** argv) {
                       "largest output to allow, e.g. 2T (default: half the free space of the file system)");
   c_sweep->add_option("--max-memory", sweep.max_memory, "largest memory to allow (default: 80 % of the available)");
   c_sweep->add_flag("--no-progress", sweep.no_progress, "no live progress bar");
+  c_sweep->add_flag("--verify", sweep.verify,
+                    "read every finished case's data against its checksum (default: a quick check of each "
+                    "file's metadata); damaged files move to DIR/damaged/ and their cases run again");
   c_sweep->footer(Footer("  openkrash sweep cases/sweeps/example.json -o results/sweep -j 2\n"
                          "  openkrash sweep heli.json -o runs/heli --shard $SLURM_ARRAY_TASK_ID/16\n"
                          "  openkrash sweep heli.json -o runs/heli --retry-failed  # after fixing the cause\n"
+                         "  openkrash sweep heli.json -o runs/heli --verify        # check every stored series\n"
                          "Interrupted or killed, the same command finishes the rest; editing the model makes\n"
-                         "every case run again (the old ones move to DIR/superseded/).\n"));
+                         "every case run again (the old ones move to DIR/superseded/); a damaged case file\n"
+                         "moves to DIR/damaged/ and its case runs again.\n"));
 
   EnvelopeArgs env;
   auto* c_env = app.add_subcommand("envelope", "rebuild results.h5 and envelopes from finished cases");
   c_env->add_option("dir", env.dir, "sweep result directory")->required();
-  c_env->footer(Footer("  openkrash envelope results/sweep\n"));
+  c_env->add_flag("--verify", env.verify, "read every case file's data against its checksum");
+  c_env->footer(Footer("  openkrash envelope results/sweep\n"
+                       "  openkrash envelope results/sweep --verify\n"
+                       "A damaged case file is said on stderr and left out (status \"damaged\"); flags of the\n"
+                       "envelope rows: docs/results-format.md.\n"));
 
   QueryArgs query;
   auto* c_query = app.add_subcommand("query", "print cases, summaries, envelopes or channels");
   c_query->add_option("dir", query.dir, "sweep result directory")->required();
   c_query->add_option("what", query.what, "cases | envelope | case ID | summary | stack")->required();
   c_query->add_option("id", query.id, "case id (for `case`)");
-  c_query->add_option("--where", query.where, "filter, e.g. 'status == \"finished\" and floor_g_max < 30'");
-  c_query->add_option("--columns", query.columns, "columns to print")->delimiter(',');
+  c_query->add_option("--where", query.where,
+                      "filter on any column (shown or not), e.g. 'status == \"finished\" and floor_g_max < 30'");
+  c_query->add_option("--columns", query.columns,
+                      "columns to print; cases default: id, label, status, parameters, pass, margin, governing, "
+                      "pass:/margin: per criterion; 'all' for every column, 'default' for those")
+      ->delimiter(',');
+  c_query->add_flag("--units-row", query.units_row, "csv, table: a second header line with each column's units");
   c_query->add_option("--channel", query.channel, "channel path inside a case, e.g. masses/floor/accelerometer");
   c_query->add_option("-o,--output", query.output, "stack: the HDF5 file to write");
   c_query->add_option("--format", query.format, "table | csv | json")->default_val("table");
   c_query->footer(Footer("  openkrash query results/sweep summary\n"
-                         "  openkrash query results/sweep cases --columns id,vertical_velocity,floor_g_max\n"
+                         "  openkrash query results/sweep cases\n"
+                         "  openkrash query results/sweep cases --where 'status == \"finished\" and floor_g_max < 30'\n"
+                         "  openkrash query results/sweep cases --columns id,vertical_velocity,floor_g_max"
+                         " --format csv --units-row\n"
+                         "  openkrash query results/sweep cases --columns all --format csv\n"
                          "  openkrash query results/sweep envelope --format csv\n"
-                         "  openkrash query results/sweep case ID --channel masses/block/accelerometer\n"));
+                         "  openkrash query results/sweep case ID --channel masses/block/accelerometer\n"
+                         "(results/sweep: openkrash sweep cases/sweeps/example.json -o results/sweep; ID: a case id\n"
+                         "from `query cases`)\n"));
 
   service::ServeArgs serve;
   auto* c_serve = app.add_subcommand("serve", "the sweep service: HTTP API, persistent queue, web page");

@@ -40,8 +40,10 @@ void FillParams(const json& params, const std::vector<std::string>& names, std::
   }
 }
 
-// One recorded case from its run file or failure record.
-CaseRow ReadCaseRow(const std::string& dir, const std::string& id, const Manifest& m,
+// One recorded case from its run file or failure record. A file that does
+// not read or fails its check (CheckRunFile) makes a row of status
+// "damaged" whose message says why; the sweep reruns such a case.
+CaseRow ReadCaseRow(const std::string& dir, const std::string& id, const Manifest& m, FileCheck check,
                     std::map<std::string, std::string>* units) {
   CaseRow row;
   row.id = id;
@@ -52,33 +54,47 @@ CaseRow ReadCaseRow(const std::string& dir, const std::string& id, const Manifes
     for (const auto& [name, v] : m.cases[idx].params) params[name] = v;
   }
   const std::string run = CaseRunPath(dir, id);
+  auto damaged = [&](const std::string& path, const std::string& why) {
+    row.status = kCaseDamaged;
+    row.message = why.find(path) == std::string::npos ? path + ": " + why : why;
+    row.metrics.clear();
+    row.has_run_file = false;
+  };
   if (FileExists(run)) {
-    row.has_run_file = true;
-    const h5::File f = h5::File::OpenReadOnly(run);
-    if (f.HasAttr("/", "parameters")) {
-      try {
-        json p = json::parse(f.ReadAttrString("/", "parameters"));
-        if (p.is_object()) params = std::move(p);
-      } catch (const std::exception&) {
-        // Keep the manifest's parameters.
+    try {
+      const h5::File f = h5::File::OpenReadOnly(run);
+      RunFileMetrics rm;
+      if (const std::string why = CheckRunFile(f, id, check, &rm); !why.empty()) {
+        damaged(run, why);
+      } else {
+        json p = json::object();
+        if (f.HasAttr("/", "parameters")) {
+          try {
+            p = json::parse(f.ReadAttrString("/", "parameters"));
+          } catch (const std::exception&) {
+            // Keep the manifest's parameters.
+          }
+        }
+        row.has_run_file = true;
+        row.status = rm.status;
+        row.message = rm.message;
+        for (const auto& [name, v] : rm.metrics) row.metrics[name] = v;
+        for (const auto& [name, u] : rm.units) units->emplace(name, u);
+        if (p.is_object() && !p.empty()) params = std::move(p);
       }
-    }
-    if (!f.Exists("/summary") || !f.HasAttr("/summary", "status")) {
-      row.status = kCaseError;
-      row.message = "run file has no /summary status";
-    } else {
-      const RunFileMetrics rm = ReadRunMetrics(f);
-      row.status = rm.status;
-      row.message = rm.message;
-      for (const auto& [name, v] : rm.metrics) row.metrics[name] = v;
-      for (const auto& [name, u] : rm.units) units->emplace(name, u);
+    } catch (const std::exception& e) {
+      damaged(run, e.what());
     }
   } else {
-    const json doc = ReadJsoncFile(CaseFailPath(dir, id));
-    row.status = doc.value("status", std::string(kCaseError));
-    row.message = doc.value("message", std::string());
-    if (doc.contains("parameters") && doc["parameters"].is_object()) params = doc["parameters"];
-    if (row.label.empty()) row.label = doc.value("label", std::string());
+    try {
+      const json doc = ReadJsoncFile(CaseFailPath(dir, id));
+      row.status = doc.value("status", std::string(kCaseError));
+      row.message = doc.value("message", std::string());
+      if (doc.contains("parameters") && doc["parameters"].is_object()) params = doc["parameters"];
+      if (row.label.empty()) row.label = doc.value("label", std::string());
+    } catch (const std::exception& e) {
+      damaged(CaseFailPath(dir, id), e.what());
+    }
   }
   FillParams(params, m.parameter_names, &row.params);
   if (row.label.empty()) {
@@ -129,6 +145,15 @@ size_t ResultsData::Passed() const {
 }
 size_t ResultsData::Failed() const { return rows.size() - Count(kCaseFinished); }
 
+std::vector<std::string> ResultsData::DamagedWarnings() const {
+  std::vector<std::string> out;
+  for (const CaseRow& r : rows)
+    if (r.status == kCaseDamaged)
+      out.push_back("case " + r.id + ": damaged, skipped: " + FirstLine(r.message) +
+                    " (`openkrash sweep` moves it to " + DamagedDir(dir) + "/ and runs the case again)");
+  return out;
+}
+
 std::string ResultsPath(const std::string& dir) { return dir + "/results.h5"; }
 
 std::string EnvelopeName(const EnvelopeDef& def) {
@@ -174,10 +199,22 @@ std::vector<EnvelopeRow> ComputeEnvelopeRows(const ResultsData& data,
     for (const CriterionResult& cr : r.verdict.criteria) p.margins.push_back(cr.margin);
     groups[key].push_back(std::move(p));
   }
+  // Planned cases with no file yet: no result, like a failed run.
+  for (const MissingCase& c : data.missing) {
+    if (search_idx < 0 || std::isnan(c.params[search_idx])) continue;
+    std::vector<double> key;
+    for (int k : over_idx) key.push_back(k >= 0 ? c.params[k] : kNaN);
+    if (std::any_of(key.begin(), key.end(), [](double v) { return std::isnan(v); })) continue;
+    EnvelopePoint p;
+    p.search = c.params[search_idx];
+    p.status = "missing";
+    p.id = c.id;
+    groups[key].push_back(std::move(p));
+  }
   for (auto& [key, points] : groups) {
     EnvelopeRow row;
     row.over = key;
-    row.value = ComputeEnvelope(points, names);
+    row.value = ComputeEnvelope(points, names, def.tolerance);
     if (names.empty()) {
       row.value.notes = row.value.notes.empty() ? "no criteria: every finished case passes"
                                                 : "no criteria: every finished case passes; " + row.value.notes;
@@ -187,7 +224,7 @@ std::vector<EnvelopeRow> ComputeEnvelopeRows(const ResultsData& data,
   return out;
 }
 
-ResultsData CollectResults(const std::string& dir) {
+ResultsData CollectResults(const std::string& dir, FileCheck check) {
   std::optional<Manifest> m = ReadManifest(dir);
   if (!m) {
     Diagnostics d;
@@ -236,7 +273,18 @@ ResultsData CollectResults(const std::string& dir) {
       continue;
     }
     ++data.planned;
-    if (listed.insert(c.id).second && finished.count(c.id)) ids.push_back(c.id);
+    if (!listed.insert(c.id).second) continue;
+    if (finished.count(c.id)) {
+      ids.push_back(c.id);
+    } else {
+      MissingCase mc;
+      mc.id = c.id;
+      mc.params.assign(data.parameter_names.size(), kNaN);
+      for (size_t k = 0; k < data.parameter_names.size(); ++k)
+        for (const auto& [name, v] : c.params)
+          if (name == data.parameter_names[k]) mc.params[k] = v;
+      data.missing.push_back(std::move(mc));
+    }
   }
   std::vector<std::string> unlisted;
   for (const std::string& id : finished)
@@ -247,7 +295,7 @@ ResultsData CollectResults(const std::string& dir) {
 
   std::set<std::string> metric_names;
   for (const std::string& id : ids) {
-    CaseRow row = ReadCaseRow(dir, id, *m, &data.metric_units);
+    CaseRow row = ReadCaseRow(dir, id, *m, check, &data.metric_units);
     row.verdict = EvaluateCase(data.criteria, row.status, row.metrics);
     for (const auto& [name, v] : row.metrics) metric_names.insert(name);
     data.rows.push_back(std::move(row));
@@ -397,16 +445,17 @@ void WriteResultsFile(const ResultsData& data, const std::string& path) {
   out.Commit();
 }
 
-ResultsData BuildResults(const std::string& dir) {
-  ResultsData data = CollectResults(dir);
+ResultsData BuildResults(const std::string& dir, FileCheck check) {
+  ResultsData data = CollectResults(dir, check);
   WriteResultsFile(data, ResultsPath(dir));
   return data;
 }
 
 std::string ResultsOneLine(const ResultsData& data) {
+  const size_t damaged = data.Count(kCaseDamaged);
   std::string s = std::to_string(data.rows.size()) + " cases (" + std::to_string(data.Count(kCaseFinished)) +
                   " finished, " + std::to_string(data.Failed()) + " failed, " + std::to_string(data.Passed()) +
-                  " pass)";
+                  " pass" + (damaged ? ", " + std::to_string(damaged) + " damaged" : "") + ")";
   if (data.planned > data.rows.size())
     s += ", " + std::to_string(data.planned - data.rows.size()) + " not yet run";
   if (data.envelope) {

@@ -10,6 +10,11 @@
 // attribute "parameters", /summary attributes) and DIR/cases/<id>.fail.json.
 // Cases finished but not (yet) listed in the manifest (a bisection sweep
 // killed before it appended them) are included from their own files.
+// Every run file is checked first (CheckRunFile, run_file_reader.h); one
+// that does not read or fails is not an error of the aggregation: its row
+// has status "damaged" (its message says why) and no metrics, and the
+// aggregation goes on. Planned cases with no file yet are "missing": not
+// rows, but points without a result for the envelopes (envelope.h).
 //
 // DIR/results.h5 (written under a temporary name and renamed, like a case):
 //   /            attrs schema "openkrash.sweep-table/1", sweep_file,
@@ -22,7 +27,8 @@
 //                    (metric names as in engine/metrics.h: "floor_g_max",
 //                    "masses/floor/peak_accel_g"; past kMaxMetricColumns
 //                    only run metrics and those criteria read)
-//                  pass          int64  1 pass, 0 fail, -1 unknown criterion
+//                  pass          int64  1 pass, 0 fail, -1 unknown (a criterion
+//                                       not judged, or a case with no result)
 //                  margin        float64 governing margin (NaN if none)
 //                  governing     string  criterion (or status) that governs
 //                  pass:<criterion>, margin:<criterion>      per criterion
@@ -35,6 +41,8 @@
 //                  <search parameter>    float64 envelope value (envelope.h)
 //                  lower, upper, margin_lower, margin_upper   float64
 //                  governing, flag, notes                     strings
+//                    (flag: kEnvelopeFlags of envelope.h; with a tolerance,
+//                    a bracket wider than it is "incomplete")
 //                  points, cases                              int64
 //                attrs over (JSON list), search, method, tolerance
 //                <name> is the search parameter with '/' turned into '.'
@@ -47,6 +55,7 @@
 #include "scheduler/criteria.h"
 #include "scheduler/envelope.h"
 #include "scheduler/h5file.h"
+#include "scheduler/run_file_reader.h"
 
 namespace openkrash {
 
@@ -73,6 +82,12 @@ struct EnvelopeRow {
   EnvelopeValue value;
 };
 
+// A planned case with no file (not run yet, or killed while it ran).
+struct MissingCase {
+  std::string id;
+  std::vector<double> params;  // aligned with parameter_names, NaN if absent
+};
+
 struct ResultsData {
   std::string dir;
   std::string sweep_file, sweep_hash;
@@ -82,6 +97,7 @@ struct ResultsData {
   size_t metric_columns_dropped = 0;              // see kMaxMetricColumns
   std::map<std::string, std::string> metric_units;
   std::vector<CaseRow> rows;                      // recorded cases
+  std::vector<MissingCase> missing;               // listed, not recorded
   size_t planned = 0;                             // cases the manifest lists
   std::optional<EnvelopeDef> envelope;
   std::vector<EnvelopeRow> envelope_rows;
@@ -90,11 +106,15 @@ struct ResultsData {
   size_t Count(const std::string& status) const;
   size_t Passed() const;
   size_t Failed() const;  // status other than finished
+  // One line per damaged row, for the commands to print as warnings.
+  std::vector<std::string> DamagedWarnings() const;
 };
 
-// Reads the directory and judges every case. Throws InputError if DIR has
-// no manifest, h5::Error for a run file that cannot be read.
-ResultsData CollectResults(const std::string& dir);
+// Reads the directory and judges every case, each file checked as `check`
+// says (kFull reads every dataset: `openkrash envelope --verify`). Throws
+// InputError if DIR has no manifest; a case file that cannot be read is a
+// "damaged" row, not an exception.
+ResultsData CollectResults(const std::string& dir, FileCheck check = FileCheck::kQuick);
 
 // The envelopes of already judged rows (part of CollectResults; exposed for
 // tests that build rows by hand).
@@ -109,7 +129,7 @@ void WriteResultsFile(const ResultsData& data, const std::string& path);
 
 // CollectResults + WriteResultsFile(DIR/results.h5): `openkrash envelope`
 // and the end of a sweep.
-ResultsData BuildResults(const std::string& dir);
+ResultsData BuildResults(const std::string& dir, FileCheck check = FileCheck::kQuick);
 
 std::string ResultsPath(const std::string& dir);  // DIR/results.h5
 

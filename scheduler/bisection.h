@@ -11,9 +11,13 @@
 //      b - a > tol evaluate m = (a + b) / 2 and keep the half that brackets.
 // Step 2 takes n = ceil(log2((hi - lo) / tol)) midpoints (0 if hi - lo <=
 // tol), so a search costs at most n + 2 cases (MaxRuns). A case that is not
-// a clear pass (failed criterion, unknown criterion, diverged, invalid)
-// counts as a fail, the conservative side; the aggregation (aggregate.h)
-// then reports the unknown criterion or the failed status with the envelope.
+// a clear pass (failed criterion, unknown criterion, or no result: diverged,
+// invalid, error) steers the search down like a fail, the conservative
+// side, so that it looks for a real failure below it. It never counts as a
+// failure: the aggregation (aggregate.h, envelope.h) judges the cases the
+// search ran, and flags the row "incomplete" when its value rests on a case
+// without a result (or "unknown" for an unknown criterion), and when the
+// search stopped before the bracket reached the tolerance.
 //
 // The driver (RunBisectionSweep, sweep_runner.h; in bisection.cc) starts
 // every combination's search at once on the sweep's CasePool and submits

@@ -8,6 +8,8 @@
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
+#include <spdlog/spdlog.h>
+
 namespace openkrash {
 
 int ResolveJobs(int jobs) {
@@ -44,20 +46,39 @@ struct CasePool::Impl {
   // The recorded result of a case, or a fresh run of it.
   CaseResult RunOrRead(const PlannedCase& pc) {
     std::optional<CaseResult> disk;
+    std::string damaged;
     const bool rerun = options.rerun && options.rerun->count(pc.id);
     try {
       // A stat first; only a case finished on disk costs a trip to the writer.
-      if (!rerun && IsCaseFinished(dir, pc.id)) disk = writer.Call([&] { return ReadCaseResult(dir, pc.id); });
+      if (!rerun && IsCaseFinished(dir, pc.id))
+        disk = writer.Call([&] { return ReadCaseResult(dir, pc.id, options.check); });
+    } catch (const DamagedCaseFile& e) {
+      // Not a result: moved aside (never deleted) and the case runs again.
+      try {
+        damaged = MoveDamagedCase(dir, pc.id);
+        spdlog::warn("sweep: case {}: damaged case file ({}): moved to {}, running the case again", pc.id, e.what(),
+                     damaged);
+      } catch (const std::exception& m) {
+        disk = Unreadable(pc.id, std::string(e.what()) + "; cannot move it aside: " + m.what());
+      }
     } catch (const std::exception& e) {
-      // A committed file that does not read: report it, never overwrite it.
-      disk.emplace();
-      disk->id = pc.id;
-      disk->status = kCaseError;
-      disk->message = std::string("cannot read the finished case: ") + e.what();
-      disk->from_disk = true;
+      disk = Unreadable(pc.id, e.what());
     }
     if (disk) return std::move(*disk);
-    return RunCase(plan, pc.params, dir, cancel, &writer);
+    CaseResult r = RunCase(plan, pc.params, dir, cancel, &writer);
+    r.damaged_file = std::move(damaged);
+    return r;
+  }
+
+  // A finished case that neither reads nor can be moved aside: reported,
+  // never overwritten.
+  static CaseResult Unreadable(const std::string& id, const std::string& why) {
+    CaseResult r;
+    r.id = id;
+    r.status = kCaseError;
+    r.message = "cannot read the finished case: " + why;
+    r.from_disk = true;
+    return r;
   }
 
   // Runs (or reads back) one case, then hands its result to the observer

@@ -13,7 +13,9 @@
 //
 // A case is run at most once per pool: submitting an id that is already
 // finished on disk reads its result back (CaseResult::from_disk) instead of
-// running it, unless the id is in `rerun` (a recorded failure to retry);
+// running it, unless the id is in `rerun` (a recorded failure to retry) or
+// its file is damaged (ReadCaseResult throws DamagedCaseFile: the file is
+// moved to DIR/damaged/, never deleted, and the case runs again);
 // with remember_results, submitting an id that is pending or done in this
 // pool runs nothing new and hands the same result to the new callback.
 //
@@ -52,6 +54,8 @@ struct CasePoolOptions {
   bool remember_results = true;
   // Ids recorded on disk that are run again instead of read back.
   const std::unordered_set<std::string>* rerun = nullptr;
+  // How a finished case's file is checked before it is read back.
+  FileCheck check = FileCheck::kQuick;
 };
 
 class CasePool {

@@ -210,6 +210,7 @@ ChunkedArray MakeChunkedArray(const void* data, size_t element_bytes,
   a.chunk = chunk;
   a.element_bytes = element_bytes;
   a.codec = codec;
+  a.crc32 = libdeflate_crc32(0, data, Product(dims) * element_bytes);
   const size_t rank = dims.size();
   std::vector<uint64_t> grid(rank), stride(rank, 1);
   size_t nchunks = 1;

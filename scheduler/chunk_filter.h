@@ -39,6 +39,9 @@ struct ChunkedArray {
   Codec codec = Codec::kNone;
   std::vector<unsigned char> bytes;
   std::vector<size_t> ends;
+  // CRC-32 of the array's values, row-major, before chunking (the data
+  // checksum of h5file.h).
+  uint32_t crc32 = 0;
 
   size_t chunks() const { return ends.size(); }
   // Offset of chunk k in array coordinates (a multiple of `chunk`).

@@ -23,14 +23,16 @@ struct SweepArgs {
   std::string max_output, max_memory;  // sizes ("20G"); "" = the default limits
   std::string command;                 // the command line, for DIR/.lock
   int jobs = 0;
-  bool force = false, retry_failed = false, no_progress = false;
+  bool force = false, retry_failed = false, no_progress = false, verify = false;
 };
 struct EnvelopeArgs {
   std::string dir;
+  bool verify = false;  // read every dataset against its checksum
 };
 struct QueryArgs {
   std::string dir, what, id, where, channel, format = "table", output;
   std::vector<std::string> columns;
+  bool units_row = false;  // a line of units under the header (csv, table)
 };
 
 inline constexpr int kExitDiverged = 3;

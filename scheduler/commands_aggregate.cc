@@ -1,7 +1,9 @@
 // `openkrash envelope DIR` and `openkrash query DIR ...` (docs/command-line.md,
 // issue 7).
-// Exit status: 0 done, 2 bad input (not a sweep directory, a bad --where,
-// an unknown column or case), 1 anything else (an unreadable file).
+// Exit status: 0 done (damaged case files are said on stderr and left out:
+// they are "damaged" rows), 2 bad input (not a sweep directory, a bad
+// --where, an unknown column or case), 1 anything else (a damaged case
+// asked for by id, an unreadable results.h5).
 #include <sys/stat.h>
 
 #include <cstdio>
@@ -27,7 +29,8 @@ int CommandEnvelope(const EnvelopeArgs& args) {
     std::fprintf(stderr, "%s: no manifest.json: not a sweep result directory\n", args.dir.c_str());
     return kExitBadInput;
   }
-  const ResultsData data = BuildResults(args.dir);
+  const ResultsData data = BuildResults(args.dir, args.verify ? FileCheck::kFull : FileCheck::kQuick);
+  for (const std::string& w : data.DamagedWarnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
   std::printf("%s\n", ResultsOneLine(data).c_str());
   if (data.envelope) {
     PrintTable(EnvelopeTable(data), Format::kTable, std::cout);
@@ -38,7 +41,7 @@ int CommandEnvelope(const EnvelopeArgs& args) {
 
 int CommandQuery(const QueryArgs& args) {
   try {
-    return RunQuery(args, std::cout);
+    return RunQuery(args, std::cout, &std::cerr);
   } catch (const QueryError& e) {
     std::cout.flush();
     std::cerr << e.what() << "\n";

@@ -33,6 +33,7 @@ int CommandSweep(const SweepArgs& a) {
   opt.jobs = a.jobs;
   opt.force = a.force;
   opt.retry_failed = a.retry_failed;
+  opt.check = a.verify ? FileCheck::kFull : FileCheck::kQuick;
   opt.progress = !a.no_progress;
   opt.shard = ParseShard(a.shard);
   opt.limits.max_output = ParseSizeOption("--max-output", a.max_output);
@@ -58,6 +59,8 @@ int CommandSweep(const SweepArgs& a) {
   if (r.retried) std::printf(", %llu failed before and ran again", static_cast<unsigned long long>(r.retried));
   if (r.superseded)
     std::printf(", %llu out of date (moved to DIR/superseded/)", static_cast<unsigned long long>(r.superseded));
+  if (r.damaged)
+    std::printf(", %llu damaged (moved to DIR/damaged/) and ran again", static_cast<unsigned long long>(r.damaged));
   std::printf("; %.3g s -> %s\n", r.seconds, a.output.c_str());
   if (r.ExitStatus() == kExitInterrupted) {
     std::fprintf(stderr, "%s: interrupted: %llu case(s) remain; run the same command again to finish them\n",

@@ -62,11 +62,13 @@ CaseVerdict EvaluateCase(const std::vector<Criterion>& criteria, const std::stri
   CaseVerdict v;
   v.criteria.resize(criteria.size());
   v.margin = kNaN;
-  // A case that did not run to the end fails everything; its status says why.
+  // A case that did not run to the end has no result to judge: unknown, not
+  // failed (its status is no statement about survival); the status says why.
   if (status != "finished") {
-    for (CriterionResult& r : v.criteria) r = {Verdict::kFail, kNaN, kNaN};
-    v.overall = Verdict::kFail;
+    for (CriterionResult& r : v.criteria) r = {Verdict::kUnknown, kNaN, kNaN};
+    v.overall = Verdict::kUnknown;
     v.governing = status.empty() ? "unknown status" : status;
+    v.note = "no result: case " + v.governing;
     return v;
   }
   bool any_fail = false, any_unknown = false;

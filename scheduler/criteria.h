@@ -31,10 +31,12 @@
 //
 // Verdicts. A criterion whose metric the case does not have is "unknown"
 // (never silently passed): pass flag -1, margin NaN. A case that did not
-// finish normally (diverged, invalid, error) fails every criterion, margin
-// NaN, and its status governs. Overall: fail if any criterion fails, else
-// unknown if any is unknown, else pass. With no criteria every finished case
-// passes (and nothing governs).
+// finish normally (diverged, invalid, error, damaged) has no result: every
+// criterion is unknown, margin NaN, and its status governs; it is never
+// counted as failing a criterion (not survivable), nor as passing one.
+// Overall: fail if any criterion fails, else unknown if any is unknown,
+// else pass. With no criteria every finished case passes (and nothing
+// governs).
 #include <cstdint>
 #include <map>
 #include <optional>

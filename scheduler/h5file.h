@@ -41,6 +41,15 @@
 //   (no backing store) and `CloseToImage` hands back its bytes, exactly those
 //   a disk-backed File would hold; the caller writes them out in one piece
 //   (AtomicOutput::CommitBytes).
+// * Data checksum. HDF5 1.10's metadata (superblock, object headers,
+//   indexes) carries its own checksums, verified as it is read; raw data
+//   does not. A file created with EnableDataChecksum() gets, when it closes,
+//   a root attribute "data_crc32": CRC-32 over one record per dataset in
+//   path order (path, CRC-32 of its values as stored, byte count), computed
+//   from the buffers as they are written (no read-back). ComputeDataChecksum
+//   reads every dataset and gives the same number for an intact file.
+//   Numeric arrays count their stored bytes (little-endian), string
+//   datasets each string and a NUL; compound tables are not covered.
 // * Threads: the library is thread-safe, but OpenKRASH makes its HDF5 calls
 //   from one thread at a time (the result writer, result_writer.h, during a
 //   sweep), so no call waits for HDF5's global lock.
@@ -120,6 +129,13 @@ struct Entry {
   Kind kind;
 };
 
+// A dataset of a group, as ListDatasets reports it.
+struct DatasetInfo {
+  std::string name;  // link name within the group
+  std::vector<uint64_t> dims;
+  bool numeric = false;  // float or integer elements
+};
+
 // The stored element type of a numeric array.
 enum class Stored { kFloat32, kFloat64, kInt64 };
 
@@ -155,6 +171,12 @@ class File {
   FileImage CloseToImage();
   // Asks HDF5 to flush its caches.
   void Flush();
+  // A writable file gets the root attribute kDataChecksumAttr when it closes
+  // (see "Data checksum" above); call before writing any dataset.
+  void EnableDataChecksum();
+  // Reads every dataset and computes what kDataChecksumAttr would say of
+  // them (the whole file's data is read: not for a quick check).
+  int64_t ComputeDataChecksum() const;
 
   bool is_open() const;
   bool in_memory() const;  // made by CreateInMemory
@@ -172,6 +194,9 @@ class File {
   // Children of the group at `path`, sorted by name. External links are
   // reported as kExternalLink without opening the target file.
   std::vector<Entry> List(const std::string& path) const;
+  // The datasets among them with their shapes, one open each (List, Shape
+  // and IsNumeric take three).
+  std::vector<DatasetInfo> ListDatasets(const std::string& path) const;
   // Removes the link at `path` (the space is not reclaimed).
   void Remove(const std::string& path);
   void CreateSoftLink(const std::string& path, const std::string& target_path);
@@ -276,6 +301,8 @@ class File {
 
 // "masses/floor/" -> "/masses/floor"; "" -> "/".
 std::string NormalizePath(std::string_view path);
+
+inline constexpr const char* kDataChecksumAttr = "data_crc32";
 
 }  // namespace openkrash::h5
 

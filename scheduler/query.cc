@@ -24,6 +24,7 @@ namespace {
 
 using json = nlohmann::ordered_json;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr const char* kRerunDamaged = " (run the sweep again: it moves the file to DIR/damaged/ and reruns the case)";
 
 bool FileExists(const std::string& path) {
   struct stat st;
@@ -319,19 +320,39 @@ std::string CaseRunFile(const std::string& dir, const std::string& id) {
   const std::string run = CaseRunPath(dir, id);
   if (FileExists(run)) return run;
   if (FileExists(CaseFailPath(dir, id))) {
-    const std::optional<CaseResult> r = ReadCaseResult(dir, id);
+    std::optional<CaseResult> r;
+    try {
+      r = ReadCaseResult(dir, id);
+    } catch (const DamagedCaseFile& e) {
+      throw DamagedCaseFile("case " + id + ": damaged: " + std::string(e.what()) + kRerunDamaged);
+    }
     throw QueryError("case " + id + ": " + r->status + ", no run file: " + r->message);
   }
   throw QueryError("case: no finished case '" + id + "' in " + dir + "/cases");
 }
 
+// The case's run file, opened and checked (CheckRunFile): a damaged one is
+// an error of its own, exit 1, that says how to repair it.
+h5::File OpenCaseFile(const std::string& dir, const std::string& id) {
+  const std::string run = CaseRunFile(dir, id);
+  std::string why;
+  try {
+    h5::File f = h5::File::OpenReadOnly(run);
+    why = CheckRunFile(f, id, FileCheck::kQuick);
+    if (why.empty()) return f;
+  } catch (const h5::Error& e) {
+    throw DamagedCaseFile("case " + id + ": damaged: " + std::string(e.what()) + kRerunDamaged);
+  }
+  throw DamagedCaseFile("case " + id + ": damaged: " + run + ": " + why + kRerunDamaged);
+}
+
 int QueryCase(const QueryArgs& a, Format fmt, std::ostream& out) {
   if (a.id.empty()) throw QueryError("case: give a case id: openkrash query DIR case ID [--channel PATH]");
   if (!a.channel.empty()) {
-    PrintTable(CaseChannelTable(a.dir, a.id, a.channel), fmt, out);
+    PrintTable(CaseChannelTable(a.dir, a.id, a.channel), fmt, out, a.units_row);
     return 0;
   }
-  const h5::File f = h5::File::OpenReadOnly(CaseRunFile(a.dir, a.id));
+  const h5::File f = OpenCaseFile(a.dir, a.id);
   // Parameters, status and every metric.
   std::vector<std::string> names, values, units;
   auto add = [&](std::string n, std::string v, std::string u) {
@@ -365,18 +386,18 @@ int QueryCase(const QueryArgs& a, Format fmt, std::ostream& out) {
   h5::Table t;
   t.rows = names.size();
   t.columns = {TextColumn("name", names), TextColumn("value", values), TextColumn("units", units)};
-  PrintTable(t, fmt, out);
+  PrintTable(t, fmt, out, a.units_row);
   return 0;
 }
 
-int QueryStack(const QueryArgs& a, Format fmt, std::ostream& out) {
+int QueryStack(const QueryArgs& a, Format fmt, std::ostream& out, std::ostream* warnings) {
   if (a.channel.empty())
     throw QueryError("stack: give --channel, e.g. openkrash query DIR stack --channel masses/floor_C/accelerometer");
   if (fmt == Format::kJson || (fmt == Format::kTable && a.output.empty()))
     throw QueryError("stack: give -o FILE.h5, or --format csv to print it");
-  const StackedChannel st = StackChannel(a.dir, a.channel, a.where);
+  const StackedChannel st = StackChannel(a.dir, a.channel, a.where, warnings);
   if (fmt == Format::kCsv && a.output.empty()) {
-    PrintTable(StackTable(st), Format::kCsv, out);
+    PrintTable(StackTable(st), Format::kCsv, out, a.units_row);
     return 0;
   }
   WriteStackFile(st, a.output);
@@ -388,7 +409,7 @@ int QueryStack(const QueryArgs& a, Format fmt, std::ostream& out) {
 }  // namespace
 
 h5::Table CaseChannelTable(const std::string& dir, const std::string& id, const std::string& channel) {
-  const h5::File f = h5::File::OpenReadOnly(CaseRunFile(dir, id));
+  const h5::File f = OpenCaseFile(dir, id);
   ChannelSeries cs;
   try {
     cs = ReadChannelSeries(f, channel);
@@ -414,8 +435,9 @@ h5::Table CaseChannelTable(const std::string& dir, const std::string& id, const 
   return t;
 }
 
-StackedChannel StackChannel(const std::string& dir, const std::string& channel, const std::string& where) {
-  const h5::Table cases = FilterTable(LoadCasesTable(dir), where, {});
+StackedChannel StackChannel(const std::string& dir, const std::string& channel, const std::string& where,
+                            std::ostream* warnings) {
+  const h5::Table cases = FilterTable(LoadCasesTable(dir, warnings), where, {"all"});
   StackedChannel st;
   st.path = channel;
   const int id_col = cases.Find("id");
@@ -425,11 +447,16 @@ StackedChannel StackChannel(const std::string& dir, const std::string& channel, 
   for (size_t r = 0; r < cases.rows; ++r) {
     const std::string& id = cases.columns[id_col].s[r];
     if (!FileExists(CaseRunPath(dir, id))) continue;  // failed cases have no histories
-    const h5::File f = h5::File::OpenReadOnly(CaseRunPath(dir, id));
+    h5::File f;
     try {
+      f = OpenCaseFile(dir, id);
       series.push_back(ReadChannelSeries(f, channel));
     } catch (const ChannelError& e) {
       throw QueryError("--channel: case " + id + ": " + e.what());
+    } catch (const DamagedCaseFile& e) {
+      // A damaged case: left out, said, and the others go on.
+      if (warnings) *warnings << "warning: " << e.what() << ": left out of the stack\n";
+      continue;
     }
     st.cases.push_back(id);
     std::vector<double> p;
@@ -535,10 +562,15 @@ void WriteStackFile(const StackedChannel& st, const std::string& path) {
 
 namespace {
 
-int QuerySummary(const QueryArgs& a, Format fmt, std::ostream& out) {
+int QuerySummary(const QueryArgs& a, Format fmt, std::ostream& out, std::ostream* warnings) {
   const ResultsData d = CollectResults(a.dir);
-  const size_t unknown = std::count_if(d.rows.begin(), d.rows.end(),
-                                       [](const CaseRow& r) { return r.verdict.overall == Verdict::kUnknown; });
+  if (warnings)
+    for (const std::string& w : d.DamagedWarnings()) *warnings << "warning: " << w << "\n";
+  // Finished cases with a criterion that cannot be judged (the others have
+  // no result: counted by their status).
+  const size_t unknown = std::count_if(d.rows.begin(), d.rows.end(), [](const CaseRow& r) {
+    return r.status == kCaseFinished && r.verdict.overall == Verdict::kUnknown;
+  });
   const std::vector<std::pair<std::string, int64_t>> counts = {
       {"total", static_cast<int64_t>(d.planned)},
       {"recorded", static_cast<int64_t>(d.rows.size())},
@@ -547,6 +579,7 @@ int QuerySummary(const QueryArgs& a, Format fmt, std::ostream& out) {
       {"diverged", static_cast<int64_t>(d.Count(kCaseDiverged))},
       {"invalid", static_cast<int64_t>(d.Count(kCaseInvalid))},
       {"error", static_cast<int64_t>(d.Count(kCaseError))},
+      {"damaged", static_cast<int64_t>(d.Count(kCaseDamaged))},
       {"pass", static_cast<int64_t>(d.Passed())},
       {"unknown", static_cast<int64_t>(unknown)},
       {"pending", static_cast<int64_t>(d.planned - std::min(d.planned, d.rows.size()))}};
@@ -568,11 +601,11 @@ int QuerySummary(const QueryArgs& a, Format fmt, std::ostream& out) {
   v.type = h5::Column::kInt64;
   for (const auto& [name, n] : counts) k.s.push_back(name), v.i.push_back(n);
   t.columns = {std::move(k), std::move(v)};
-  PrintTable(t, fmt, out);
+  PrintTable(t, fmt, out, a.units_row);
   if (d.envelope) {
     out << "\n";
     if (fmt == Format::kTable) out << "envelope " << EnvelopeName(*d.envelope) << ":\n";
-    PrintTable(env, fmt, out);
+    PrintTable(env, fmt, out, a.units_row);
   }
   return 0;
 }
@@ -628,7 +661,7 @@ Format ParseFormat(const std::string& name) {
 
 h5::Table FilterTable(const h5::Table& t, const std::string& where, const std::vector<std::string>& columns) {
   std::vector<int> cols;
-  if (columns.empty()) {
+  if (columns.empty() || (columns.size() == 1 && columns[0] == "all")) {
     for (size_t c = 0; c < t.columns.size(); ++c) cols.push_back(static_cast<int>(c));
   } else {
     for (const std::string& name : columns) {
@@ -663,14 +696,19 @@ h5::Table FilterTable(const h5::Table& t, const std::string& where, const std::v
   return out;
 }
 
-void PrintTable(const h5::Table& t, Format format, std::ostream& out) {
+void PrintTable(const h5::Table& t, Format format, std::ostream& out, bool units_row) {
   if (format == Format::kJson) {
+    if (units_row) throw QueryError("--units-row: for --format csv or table (JSON has no header row)");
     out << TableJson(t).dump(2) << "\n";
     return;
   }
   if (format == Format::kCsv) {
     for (size_t c = 0; c < t.columns.size(); ++c) out << (c ? "," : "") << CsvQuote(t.columns[c].name);
     out << "\n";
+    if (units_row) {
+      for (size_t c = 0; c < t.columns.size(); ++c) out << (c ? "," : "") << CsvQuote(t.columns[c].units);
+      out << "\n";
+    }
     for (size_t r = 0; r < t.rows; ++r) {
       for (size_t c = 0; c < t.columns.size(); ++c) out << (c ? "," : "") << CsvQuote(Cell(t.columns[c], r, format));
       out << "\n";
@@ -681,7 +719,7 @@ void PrintTable(const h5::Table& t, Format format, std::ostream& out) {
   std::vector<std::vector<std::string>> cells(t.columns.size());
   std::vector<size_t> width(t.columns.size());
   for (size_t c = 0; c < t.columns.size(); ++c) {
-    width[c] = t.columns[c].name.size();
+    width[c] = std::max(t.columns[c].name.size(), units_row ? t.columns[c].units.size() : 0);
     for (size_t r = 0; r < t.rows; ++r) {
       std::string s = Cell(t.columns[c], r, format);
       for (char& ch : s)
@@ -698,6 +736,12 @@ void PrintTable(const h5::Table& t, Format format, std::ostream& out) {
   for (size_t c = 0; c < t.columns.size(); ++c) line += (c ? "  " : "") + pad(t.columns[c].name, c);
   while (!line.empty() && line.back() == ' ') line.pop_back();
   out << line << "\n";
+  if (units_row) {
+    line.clear();
+    for (size_t c = 0; c < t.columns.size(); ++c) line += (c ? "  " : "") + pad(t.columns[c].units, c);
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    out << line << "\n";
+  }
   for (size_t r = 0; r < t.rows; ++r) {
     line.clear();
     for (size_t c = 0; c < t.columns.size(); ++c) line += (c ? "  " : "") + pad(cells[c][r], c);
@@ -706,13 +750,26 @@ void PrintTable(const h5::Table& t, Format format, std::ostream& out) {
   }
 }
 
-h5::Table LoadCasesTable(const std::string& dir) {
-  const std::string path = ResultsPath(dir);
-  if (FileExists(path)) return h5::File::OpenReadOnly(path).ReadTable("/cases");
-  return CasesTable(CollectResults(dir));
+namespace {
+
+// The directory's results built in memory (no results.h5 yet), each damaged
+// case said on `warnings`.
+ResultsData CollectWarning(const std::string& dir, std::ostream* warnings) {
+  ResultsData d = CollectResults(dir);
+  if (warnings)
+    for (const std::string& w : d.DamagedWarnings()) *warnings << "warning: " << w << "\n";
+  return d;
 }
 
-h5::Table LoadEnvelopeTable(const std::string& dir) {
+}  // namespace
+
+h5::Table LoadCasesTable(const std::string& dir, std::ostream* warnings) {
+  const std::string path = ResultsPath(dir);
+  if (FileExists(path)) return h5::File::OpenReadOnly(path).ReadTable("/cases");
+  return CasesTable(CollectWarning(dir, warnings));
+}
+
+h5::Table LoadEnvelopeTable(const std::string& dir, std::ostream* warnings) {
   const std::string path = ResultsPath(dir);
   if (FileExists(path)) {
     const h5::File f = h5::File::OpenReadOnly(path);
@@ -722,26 +779,57 @@ h5::Table LoadEnvelopeTable(const std::string& dir) {
     }
     return h5::Table{};
   }
-  return EnvelopeTable(CollectResults(dir));
+  return EnvelopeTable(CollectWarning(dir, warnings));
 }
 
-int RunQuery(const QueryArgs& a, std::ostream& out) {
+std::vector<std::string> DefaultCaseColumns(const h5::Table& t, const std::vector<std::string>& parameters) {
+  std::vector<std::string> out;
+  auto add = [&](const std::string& name) {
+    if (t.Find(name) >= 0 && std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
+  };
+  for (const char* c : {"id", "label", "status"}) add(c);
+  for (const std::string& p : parameters) add(p);
+  for (const char* c : {"pass", "margin", "governing"}) add(c);
+  for (const h5::Column& c : t.columns)
+    if (c.name.rfind("pass:", 0) == 0 || c.name.rfind("margin:", 0) == 0) add(c.name);
+  return out;
+}
+
+int RunQuery(const QueryArgs& a, std::ostream& out, std::ostream* warnings) {
   const Format fmt = ParseFormat(a.format);
   if (!FileExists(ManifestPath(a.dir)))
     throw QueryError(a.dir + ": no manifest.json: not a sweep result directory");
   if (a.what == "cases") {
-    PrintTable(FilterTable(LoadCasesTable(a.dir), a.where, a.columns), fmt, out);
+    const h5::Table t = LoadCasesTable(a.dir, warnings);
+    // No --columns: the parameters, status and criteria; "default" in a
+    // list stands for those, "all" alone for every column.
+    std::vector<std::string> columns;
+    const bool plain = a.columns.empty() || std::find(a.columns.begin(), a.columns.end(), "default") != a.columns.end();
+    std::vector<std::string> defaults;
+    if (plain) {
+      const std::optional<Manifest> m = ReadManifest(a.dir, /*generate=*/false);
+      defaults = DefaultCaseColumns(t, m ? m->parameter_names : std::vector<std::string>{});
+    }
+    if (a.columns.empty()) columns = defaults;
+    for (const std::string& c : a.columns) {
+      if (c == "default") columns.insert(columns.end(), defaults.begin(), defaults.end());
+      else columns.push_back(c);
+    }
+    if (std::count(columns.begin(), columns.end(), "all") && columns.size() > 1)
+      throw QueryError("--columns: 'all' stands alone (every column); got " + std::to_string(columns.size()) +
+                       " names");
+    PrintTable(FilterTable(t, a.where, columns), fmt, out, a.units_row);
     return 0;
   }
   if (a.what == "envelope") {
-    const h5::Table t = LoadEnvelopeTable(a.dir);
+    const h5::Table t = LoadEnvelopeTable(a.dir, warnings);
     if (t.columns.empty()) throw QueryError("envelope: the sweep has no \"envelope\" block");
-    PrintTable(FilterTable(t, a.where, a.columns), fmt, out);
+    PrintTable(FilterTable(t, a.where, a.columns), fmt, out, a.units_row);
     return 0;
   }
   if (a.what == "case") return QueryCase(a, fmt, out);
-  if (a.what == "summary") return QuerySummary(a, fmt, out);
-  if (a.what == "stack") return QueryStack(a, fmt, out);
+  if (a.what == "summary") return QuerySummary(a, fmt, out, warnings);
+  if (a.what == "stack") return QueryStack(a, fmt, out, warnings);
   throw QueryError("query: unknown request '" + a.what + "' (cases, envelope, case ID, summary, stack)");
 }
 

@@ -3,7 +3,12 @@
 // sweep directory
 // and print tables as aligned text, CSV or JSON.
 //
-//   cases [--where EXPR] [--columns a,b,...]   rows of DIR/results.h5 /cases
+//   cases [--where EXPR] [--columns a,b,...]   rows of DIR/results.h5 /cases: by default
+//                                              id, label, status, the parameters, pass,
+//                                              margin, governing and every criterion's
+//                                              pass:/margin: (DefaultCaseColumns), not the
+//                                              metrics; --columns all: every column;
+//                                              "default" in a list: those
 //   envelope                                   rows of /envelopes/<name>
 //   case ID                                    the case's parameters and metrics
 //   case ID --channel PATH                     a time history: time + PATH's columns
@@ -15,7 +20,11 @@
 //
 // The tables come from DIR/results.h5 when it exists, else they are built in
 // memory from the case files (aggregate.h), so a sweep still running can be
-// queried.
+// queried; a damaged case file is then a "damaged" row, said on the
+// warnings stream, and the query goes on. `case ID` of a damaged file is an
+// error (exit 1) saying so; `stack` leaves such cases out, with a warning.
+//
+// --where applies to every column, shown or not, before --columns selects.
 //
 // --where EXPR (a small recursive-descent parser):
 //   expr  := and ('or' and)*            ('||' also)
@@ -35,7 +44,11 @@
 //
 // Formats: table (columns aligned, numbers %.6g), csv (RFC 4180 quoting,
 // numbers to full precision, NaN as "nan"), json (array of objects, NaN as
-// null; `summary` and `case ID` print one object).
+// null; `summary` and `case ID` print one object). Headers are the column
+// names exactly as --where, --columns and criteria spell them (one spelling
+// of each metric, docs/results-format.md); --units-row adds a second header
+// line (csv, table) with each column's units ("g", "m/s^2"; empty where
+// none or dimensionless ones not recorded).
 #include <cstddef>
 #include <ostream>
 #include <stdexcept>
@@ -89,12 +102,20 @@ Format ParseFormat(const std::string& name);  // throws QueryError
 // the order given. Throws QueryError for unknown columns.
 h5::Table FilterTable(const h5::Table& t, const std::string& where, const std::vector<std::string>& columns);
 
-void PrintTable(const h5::Table& t, Format format, std::ostream& out);
+// `units_row`: a line of units under the header (csv, table; QueryError for json).
+void PrintTable(const h5::Table& t, Format format, std::ostream& out, bool units_row = false);
 
 // The cases table and the envelope table of DIR (see above). The envelope
 // table is empty (no columns) when the sweep has no envelope.
-h5::Table LoadCasesTable(const std::string& dir);
-h5::Table LoadEnvelopeTable(const std::string& dir);
+// Damaged case files, when the table is built from the case files, are said
+// on `warnings` (one line each) if given.
+h5::Table LoadCasesTable(const std::string& dir, std::ostream* warnings = nullptr);
+h5::Table LoadEnvelopeTable(const std::string& dir, std::ostream* warnings = nullptr);
+
+// The columns `query cases` prints without --columns: id, label, status,
+// the parameters, pass, margin, governing, every pass:/margin: column (those
+// the table has, in that order).
+std::vector<std::string> DefaultCaseColumns(const h5::Table& cases, const std::vector<std::string>& parameters);
 
 // One case's channel (`case ID --channel PATH`) as a table: time and one
 // column per component.
@@ -114,7 +135,8 @@ struct StackedChannel {
   std::vector<double> values;
   std::string units, description;
 };
-StackedChannel StackChannel(const std::string& dir, const std::string& channel, const std::string& where);
+StackedChannel StackChannel(const std::string& dir, const std::string& channel, const std::string& where,
+                            std::ostream* warnings = nullptr);
 // Long format: case, parameters..., time, components...
 h5::Table StackTable(const StackedChannel& stack);
 // An HDF5 file that xarray opens (engine "h5netcdf"): the channel as
@@ -122,8 +144,10 @@ h5::Table StackTable(const StackedChannel& stack);
 // (case, parameter). Written atomically.
 void WriteStackFile(const StackedChannel& stack, const std::string& path);
 
-// The whole query command, printing to `out`. Returns the exit status;
-// throws QueryError or InputError for bad input.
-int RunQuery(const QueryArgs& args, std::ostream& out);
+// The whole query command, printing to `out` (and damaged cases to
+// `warnings`, if given). Returns the exit status; throws QueryError or
+// InputError for bad input, DamagedCaseFile (sweep_runner.h) for a damaged
+// case asked for by id.
+int RunQuery(const QueryArgs& args, std::ostream& out, std::ostream* warnings = nullptr);
 
 }  // namespace openkrash

@@ -12,6 +12,7 @@
 #include "openkrash/version.h"
 #include "scheduler/atomic_file.h"
 #include "scheduler/h5file.h"
+#include "scheduler/run_file_reader.h"
 #include "scheduler/run_writer.h"
 
 namespace openkrash {
@@ -100,6 +101,10 @@ void WriteChannel(h5::File& f, const RunFileContent& c, const ChannelInfo& ch, c
 void BuildRunFile(const RunFileContent& c, h5::File& f) {
   const RunWriterOptions& o = c.options;
   const RunSummary& s = c.summary;
+  // What a reader checks before it trusts the file (CheckRunFile,
+  // run_file_reader.h): the data checksum the layer adds at close, and the
+  // number of rows every time history has.
+  f.EnableDataChecksum();
   f.SetAttr("/", "schema", "openkrash.run/2");
   f.SetAttr("/", "status", StatusName(s.status));
   f.SetAttr("/", "units", c.units);
@@ -125,6 +130,7 @@ void BuildRunFile(const RunFileContent& c, h5::File& f) {
 
   // Dimension scales: time and components, then each kind's ids.
   const bool histories = o.time_histories && c.nrows > 0;
+  f.SetAttr("/", kRowsAttr, static_cast<int64_t>(histories ? c.nrows : 0));
   if (histories) {
     f.WriteArray("/time", c.time.data(), {c.nrows}, "s", "output times");
     f.MakeScale("/time");

@@ -1,6 +1,8 @@
 #include "scheduler/run_file_reader.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -36,17 +38,29 @@ std::vector<std::string> HistoryNames(const h5::File& f, const std::string& grou
   return out;
 }
 
-}  // namespace
+// The time histories of /cg and /energy (every array) against `rows`: ""
+// or the first whose first axis differs.
+std::string CheckRows(const h5::File& f, const std::string& group, uint64_t rows) {
+  if (!f.Exists(group)) return "";
+  for (const h5::DatasetInfo& e : f.ListDatasets(group)) {
+    const std::string p = group + "/" + e.name;
+    const h5::Dims& d = e.dims;
+    if (d.empty() || d[0] != rows)
+      return p + " has " + (d.empty() ? std::string("no axis") : std::to_string(d[0]) + " rows") + ", the file says " +
+             std::to_string(rows);
+  }
+  return "";
+}
 
-RunFileMetrics ReadRunMetrics(const h5::File& f) {
-  RunFileMetrics r;
-  r.status = f.ReadAttrString("/summary", "status");
-  r.message = f.HasAttr("/summary", "message") ? f.ReadAttrString("/summary", "message") : "";
+// The /summary attributes: status, message, units and the run metrics.
+void ReadSummary(const h5::File& f, RunFileMetrics* r) {
+  r->status = f.ReadAttrString("/summary", "status");
+  r->message = f.HasAttr("/summary", "message") ? f.ReadAttrString("/summary", "message") : "";
   if (f.HasAttr("/summary", "units")) {
     try {
       const nlohmann::json u = nlohmann::json::parse(f.ReadAttrString("/summary", "units"));
       for (auto it = u.begin(); it != u.end(); ++it)
-        if (it->is_string()) r.units[it.key()] = it->get<std::string>();
+        if (it->is_string()) r->units[it.key()] = it->get<std::string>();
     } catch (const std::exception&) {
       // No units then.
     }
@@ -54,28 +68,87 @@ RunFileMetrics ReadRunMetrics(const h5::File& f) {
   for (const std::string& name : f.ListAttrs("/summary")) {
     if (name == "status" || name == "message" || name == "units") continue;
     if (!f.IsNumericAttr("/summary", name)) continue;
-    r.metrics.emplace_back(name, f.ReadAttrDouble("/summary", name));
+    r->metrics.emplace_back(name, f.ReadAttrDouble("/summary", name));
   }
+}
+
+// One walk of the entity groups: their 1-D numeric arrays over the entity
+// are entity metrics (read into `r` when given); every array of 2 or more
+// axes is a time history, whose first axis must be `rows` (when given).
+// "" or the first array that differs.
+std::string WalkEntityGroups(const h5::File& f, std::optional<uint64_t> rows, RunFileMetrics* r) {
   for (int e = 0; e < kEntityKinds; ++e) {
     const Entity kind = static_cast<Entity>(e);
     const std::string group = std::string("/") + EntityGroup(kind);
     const std::string dim = EntityDimension(kind);
     if (!f.Exists(group + "/" + dim)) continue;
     const std::vector<std::string> ids = f.ReadStrings(group + "/" + dim);
-    for (const h5::Entry& entry : f.List(group)) {
-      if (entry.kind != h5::Kind::kDataset || entry.name == dim) continue;
+    for (const h5::DatasetInfo& entry : f.ListDatasets(group)) {
+      if (entry.name == dim) continue;
       const std::string p = group + "/" + entry.name;
-      const h5::Dims d = f.Shape(p);
-      if (d.size() != 1 || d[0] != ids.size() || !f.IsNumeric(p)) continue;
+      const h5::Dims& d = entry.dims;
+      if (rows && d.size() >= 2 && d[0] != *rows)
+        return p + " has " + std::to_string(d[0]) + " rows, the file says " + std::to_string(*rows);
+      if (!r || d.size() != 1 || d[0] != ids.size() || !entry.numeric) continue;
       const std::vector<double> v = f.ReadDoubles(p);
       const std::string units = f.HasAttr(p, "units") ? f.ReadAttrString(p, "units") : "";
       for (size_t i = 0; i < ids.size(); ++i) {
         std::string name = std::string(EntityGroup(kind)) + "/" + PathName(ids[i]) + "/" + entry.name;
-        r.units[name] = units;
-        r.metrics.emplace_back(std::move(name), v[i]);
+        r->units[name] = units;
+        r->metrics.emplace_back(std::move(name), v[i]);
       }
     }
   }
+  return "";
+}
+
+}  // namespace
+
+std::string CheckRunFile(const h5::File& f, const std::string& id, FileCheck depth, RunFileMetrics* metrics) {
+  if (!f.Exists("/summary") || !f.HasAttr("/summary", "status")) return "no /summary status";
+  if (!id.empty() && f.HasAttr("/", "case_id")) {
+    const std::string claimed = f.ReadAttrString("/", "case_id");
+    if (claimed != id) return "it holds case " + claimed + ", not " + id;
+  }
+  std::optional<uint64_t> rows;
+  if (f.HasAttr("/", kRowsAttr)) {
+    const int64_t n = f.ReadAttrInt("/", kRowsAttr);
+    if (n < 0) return "rows attribute " + std::to_string(n);
+    rows = static_cast<uint64_t>(n);
+    if (*rows > 0) {
+      if (!f.Exists("/time")) return "no /time, the file says " + std::to_string(*rows) + " rows";
+      const h5::Dims t = f.Shape("/time");
+      if (t.size() != 1 || t[0] != *rows)
+        return "/time has " + (t.empty() ? std::string("no axis") : std::to_string(t[0]) + " rows") +
+               ", the file says " + std::to_string(*rows);
+      for (const char* g : {"/cg", "/energy"})
+        if (std::string why = CheckRows(f, g, *rows); !why.empty()) return why;
+    } else if (f.Exists("/time")) {
+      return "/time exists, the file says 0 rows";
+    }
+  }
+  if (metrics) {
+    *metrics = RunFileMetrics();
+    ReadSummary(f, metrics);
+  }
+  if (std::string why = WalkEntityGroups(f, rows, metrics); !why.empty()) return why;
+  if (depth == FileCheck::kFull && f.HasAttr("/", h5::kDataChecksumAttr)) {
+    const int64_t stored = f.ReadAttrInt("/", h5::kDataChecksumAttr);
+    const int64_t computed = f.ComputeDataChecksum();
+    if (stored != computed) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "data checksum %08llx, the file says %08llx",
+                    static_cast<unsigned long long>(computed), static_cast<unsigned long long>(stored));
+      return buf;
+    }
+  }
+  return "";
+}
+
+RunFileMetrics ReadRunMetrics(const h5::File& f) {
+  RunFileMetrics r;
+  ReadSummary(f, &r);
+  WalkEntityGroups(f, std::nullopt, &r);
   return r;
 }
 

@@ -16,6 +16,9 @@
 namespace openkrash {
 
 inline constexpr const char* kRunSchema = "openkrash.run/2";
+// Root attribute: the number of output times every time history holds (0
+// without time histories).
+inline constexpr const char* kRowsAttr = "rows";
 
 struct RunFileMetrics {
   std::string status, message;
@@ -24,6 +27,28 @@ struct RunFileMetrics {
   std::vector<std::pair<std::string, double>> metrics;
   std::map<std::string, std::string> units;
 };
+
+// How much of a run file CheckRunFile reads.
+enum class FileCheck {
+  // Metadata only (HDF5 verifies its metadata checksums as it reads them):
+  // what resuming a sweep and aggregating it do to every case file.
+  kQuick,
+  // And every dataset, against the root's data checksum (h5file.h): `--verify`.
+  kFull,
+};
+
+// Why a run file cannot count as its case's result, or "" when it can. It
+// must have /summary with a status; a root case_id equal to `id` (when `id`
+// is not empty); its time histories (every array of 2 or more axes in the
+// entity groups, every array in /cg and /energy, and /time) `rows` long on
+// their first axis; and, with kFull, data whose checksum is the root's. A
+// file written before an attribute existed is not held to it. A file that
+// truncation or damage keeps from opening does not get here: opening it
+// throws h5::Error. Throws h5::Error when reading fails part-way. With
+// `metrics`, reads them too (ReadRunMetrics) in the same walk of the file:
+// the check then costs little more than the read.
+std::string CheckRunFile(const h5::File& file, const std::string& id, FileCheck depth,
+                         RunFileMetrics* metrics = nullptr);
 
 // Throws h5::Error when the file cannot be read.
 RunFileMetrics ReadRunMetrics(const h5::File& file);

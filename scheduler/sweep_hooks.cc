@@ -20,6 +20,7 @@ void OnSweepFinished(const std::string& dir) {
   // is reported and `openkrash envelope DIR` can build the results again.
   try {
     const ResultsData data = BuildResults(dir);
+    for (const std::string& w : data.DamagedWarnings()) spdlog::warn("envelope: {}", w);
     spdlog::info("envelope: {}", ResultsOneLine(data));
   } catch (const std::exception& e) {
     spdlog::error("envelope: cannot build {}/results.h5: {} (run `openkrash envelope {}` to retry)", dir, e.what(),
@@ -53,6 +54,8 @@ struct Driver {
           return;
         }
         std::map<std::string, double> metrics(r.metrics.begin(), r.metrics.end());
+        // Only a clear pass moves the search up; a fail, an unknown
+        // criterion or a case with no result moves it down (bisection.h).
         const CaseVerdict v = EvaluateCase(self->criteria, r.status, metrics);
         next = c->search.Report(value, v.overall == Verdict::kPass);
         if (next && self->pool->cancelled()) {

@@ -261,27 +261,57 @@ std::unordered_set<std::string> ListFinishedCases(const std::string& dir) {
   return ids;
 }
 
-std::optional<CaseResult> ReadCaseResult(const std::string& dir, const std::string& id) {
+std::optional<CaseResult> ReadCaseResult(const std::string& dir, const std::string& id, FileCheck check) {
   CaseResult r;
   r.id = id;
   r.from_disk = true;
   const std::string run = CaseRunPath(dir, id);
   if (FileExists(run)) {
-    const RunFileMetrics m = ReadRunMetrics(h5::File::OpenReadOnly(run));
-    r.status = m.status;
-    r.message = m.message;
-    r.metrics = m.metrics;
-    return r;
+    std::string why;
+    try {
+      const h5::File f = h5::File::OpenReadOnly(run);
+      RunFileMetrics m;
+      why = CheckRunFile(f, id, check, &m);
+      if (why.empty()) {
+        r.status = m.status;
+        r.message = m.message;
+        r.metrics = m.metrics;
+        return r;
+      }
+    } catch (const h5::Error& e) {
+      throw DamagedCaseFile(e.what());  // names the file
+    }
+    throw DamagedCaseFile(run + ": " + why);
   }
   const std::string fail = CaseFailPath(dir, id);
   if (FileExists(fail)) {
-    const json doc = ReadJsoncFile(fail);
+    json doc;
+    try {
+      doc = ReadJsoncFile(fail);
+    } catch (const std::exception& e) {
+      throw DamagedCaseFile(fail + ": " + e.what());
+    }
     r.status = doc.value("status", std::string(kCaseError));
     r.message = doc.value("message", std::string());
     r.transient = doc.value("transient", false);
     return r;
   }
   return std::nullopt;
+}
+
+std::string DamagedDir(const std::string& dir) { return dir + "/damaged"; }
+
+std::string MoveDamagedCase(const std::string& dir, const std::string& id) {
+  const bool run = FileExists(CaseRunPath(dir, id));
+  const std::string from = run ? CaseRunPath(dir, id) : CaseFailPath(dir, id);
+  const std::string ext = run ? ".h5" : ".fail.json";
+  fs::create_directories(DamagedDir(dir));
+  std::string to = DamagedDir(dir) + "/" + id + ext;
+  for (int n = 2; FileExists(to); ++n) to = DamagedDir(dir) + "/" + id + "-" + std::to_string(n) + ext;
+  fs::rename(from, to);
+  SyncDir(CasesDir(dir));
+  SyncDir(DamagedDir(dir));
+  return to;
 }
 
 std::unordered_set<std::string> CasesToRetry(const std::string& dir, bool retry_failed) {
@@ -311,7 +341,8 @@ std::unordered_set<std::string> CasesToRetry(const std::string& dir, bool retry_
       try {
         if (ReadRunMetrics(h5::File::OpenReadOnly(CaseRunPath(dir, id))).status != kCaseFinished) retry.insert(id);
       } catch (const std::exception&) {
-        // Unreadable run files are not retried here: they are reported where read.
+        // An unreadable run file is damaged: the pool moves it aside and
+        // reruns the case when it reads it (case_pool.h).
       }
     }
   }
@@ -546,6 +577,7 @@ SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
     }
     std::lock_guard<std::mutex> lock(mu);
     ++report.total;
+    if (!r.damaged_file.empty()) ++report.damaged;
     if (r.from_disk) ++report.skipped;
     else if (retry.count(r.id)) ++report.retried;
     report.case_seconds += r.seconds;
@@ -560,7 +592,7 @@ SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
   bool search_complete = true;
   {
     CasePool pool(plan, dir, options.jobs, options.cancel, observe,
-                  {.remember_results = plan.bisection, .rerun = &retry});
+                  {.remember_results = plan.bisection, .rerun = &retry, .check = options.check});
     if (plan.bisection) {
       SweepPlan shard_plan = plan;
       std::vector<double> values;
@@ -616,6 +648,9 @@ SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
     report.all_done = search_complete && !report.cancelled && options.shard.n == 1;
     if (report.cancelled) report.remaining = 1;  // unknown how many; at least one
   }
+  if (report.damaged > 0)
+    spdlog::warn("sweep: {} damaged case file(s) moved to {} and their cases run again", report.damaged,
+                 DamagedDir(dir));
   if (report.warned > 0)
     spdlog::warn("sweep: {} case(s) crushed a spring beyond its length, e.g. {}", report.warned, report.first_warning);
   report.seconds = SecondsSince(t0);

@@ -23,9 +23,14 @@
 // (an invalid case or one that threw; written atomically). Both appear by
 // an atomic rename, so SIGKILL at any moment leaves each case either
 // finished or absent (plus perhaps a "*.tmp-PID-N" file, removed on the next
-// start). A rerun skips finished cases and runs the rest, and the recorded
-// failures that said nothing about the case (out of memory, I/O errors:
-// CaseResult::transient; with --retry-failed every failure); a cancelled
+// start). A finished case counts as done once its file passes a quick check
+// (it opens, has a /summary status, names its case, every time history has
+// the rows the file says: CheckRunFile, run_file_reader.h; `--verify` also
+// checks the data against its checksum); a file that fails is moved to
+// DIR/damaged/ and the case runs again. A rerun skips finished cases and
+// runs the rest, and the recorded failures that said nothing about the
+// case (out of memory, I/O errors: CaseResult::transient; with
+// --retry-failed every failure); a cancelled
 // case (SIGINT) commits nothing, and a killed one leaves nothing. Since a
 // case's id is a hash of its parameter values (case_id.h), two processes
 // never write the same case under different names; two shards that overlap
@@ -48,6 +53,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <unordered_set>
 #include <utility>
@@ -58,6 +64,7 @@
 #include "scheduler/case_id.h"
 #include "scheduler/design.h"
 #include "scheduler/resource_guard.h"
+#include "scheduler/run_file_reader.h"
 #include "scheduler/sweep_spec.h"
 
 namespace openkrash {
@@ -123,12 +130,16 @@ nlohmann::json CaseDocument(const SweepPlan& plan, const CaseParams& params, Dia
 // Status of a case, as recorded. "finished" and "diverged" come from the
 // engine (a run file exists); "invalid" (the overridden model does not
 // compile or a parameter cannot be applied) and "error" (an exception) are
-// recorded in <id>.fail.json; "cancelled" is never recorded.
+// recorded in <id>.fail.json; "cancelled" is never recorded. "damaged" is
+// what the aggregation says of a case whose file fails its check
+// (CheckRunFile, run_file_reader.h) or does not read; a sweep moves such a
+// file to DIR/damaged/ and runs the case again.
 inline constexpr const char* kCaseFinished = "finished";
 inline constexpr const char* kCaseDiverged = "diverged";
 inline constexpr const char* kCaseInvalid = "invalid";
 inline constexpr const char* kCaseError = "error";
 inline constexpr const char* kCaseCancelled = "cancelled";
+inline constexpr const char* kCaseDamaged = "damaged";
 
 struct CaseResult {
   std::string id;
@@ -146,6 +157,9 @@ struct CaseResult {
   // Run warnings (engine/compile_warnings.h CrushBeyondLength); empty when
   // read back from disk.
   std::vector<std::string> warnings;
+  // Where its earlier, damaged file was moved (DIR/damaged/<id>.h5) before
+  // it ran again; empty otherwise.
+  std::string damaged_file;
   double seconds = 0;        // wall time of the case (0 when from_disk)
   double write_seconds = 0;  // of which keeping rows and handing them to the result writer
   bool recorded() const { return status != kCaseCancelled; }
@@ -166,9 +180,25 @@ bool IsCaseFinished(const std::string& dir, const std::string& id);
 // files are not cases).
 std::unordered_set<std::string> ListFinishedCases(const std::string& dir);
 
+// A case file that does not count as its case's result: it does not open
+// or read (truncated, overwritten), or fails CheckRunFile (run_file_reader.h);
+// a failure record that does not parse. what() names the file and says why.
+class DamagedCaseFile : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // The recorded result of a finished case (from_disk = true), or nullopt if
-// it is not finished. Throws h5::Error if the run file cannot be read.
-std::optional<CaseResult> ReadCaseResult(const std::string& dir, const std::string& id);
+// it is not finished. The run file is checked first (`check`, FileCheck of
+// run_file_reader.h); throws DamagedCaseFile if it fails or cannot be read.
+std::optional<CaseResult> ReadCaseResult(const std::string& dir, const std::string& id,
+                                         FileCheck check = FileCheck::kQuick);
+
+// Moves a damaged case's run file (or failure record) to DIR/damaged/
+// (<id>.h5, then <id>-2.h5, ... : nothing is overwritten or deleted) and
+// returns where it went.
+std::string MoveDamagedCase(const std::string& dir, const std::string& id);
+std::string DamagedDir(const std::string& dir);  // DIR/damaged
 
 // Which recorded cases the next sweep runs again (docs/sweep-format.md,
 // "Resuming and case identity"):
@@ -206,6 +236,9 @@ struct SweepOptions {
   int jobs = 0;                  // worker threads, 0 = all cores
   bool force = false;            // reuse a DIR made by another sweep file
   bool retry_failed = false;     // run recorded invalid/error/diverged cases again
+  // How finished cases are checked before they count as done: metadata
+  // (kQuick), or every dataset against its checksum (kFull, --verify).
+  FileCheck check = FileCheck::kQuick;
   bool progress = true;          // live bar on a terminal / periodic log lines
   Shard shard;
   ResourceLimits limits;         // --max-output, --max-memory
@@ -222,6 +255,7 @@ struct SweepReport {
   uint64_t skipped = 0;    // finished by an earlier run
   uint64_t retried = 0;    // recorded failures run again (transient, --retry-failed)
   uint64_t superseded = 0; // case files moved aside: computed from another recipe
+  uint64_t damaged = 0;    // case files found damaged, moved to DIR/damaged/ and run again
   uint64_t warned = 0;     // cases run with a run warning (crush beyond a length)
   std::string first_warning;  // "case ID: ..." of one of them
   uint64_t finished = 0;   // status finished (this run or earlier)

@@ -119,8 +119,10 @@ def main():
                 mk = "^"
             elif flag == "below_range":
                 mk = "v"
+            # An incomplete row (cases without a result, or a bracket wider
+            # than the tolerance) is drawn open: not a limit to use.
             ax.plot([xi], [vi if np.isfinite(vi) else (lo if flag == "above_range" else up)[0]], mk, color=c,
-                    ms=7, mec="k", mew=0.6)
+                    ms=7, mec="k", mew=0.6, **({"mfc": "none", "mec": c} if flag == "incomplete" else {}))
             lims = per[(float(xi - dx), lv)]
             print(f"{xi - dx:10g} {lv:9g} {vi:22.2f} {vi / 0.3048:6.1f}  {gov:<11} " +
                   "  ".join(f"{lims[n]:>{len(NAMES.get(n, n)) + 6}.2f}" for n in names) + ("" if flag == "ok" else f"  [{flag}]"))

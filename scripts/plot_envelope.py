@@ -12,7 +12,9 @@ or at the end of a sweep): the envelope value of the search parameter
 marked, not hidden: above_range (the limit lies above the range: triangle up
 at the highest value tested), below_range (fails at the lowest value:
 triangle down at it), non_monotone (cross; pass and fail alternate along the
-search axis), unknown (a criterion's metric is missing; listed in the title).
+search axis), incomplete (open square: the value rests on cases without a
+result, or the bracket is wider than the tolerance; not a limit to use),
+unknown (a criterion's metric is missing; listed in the title).
 
 matplotlib (Agg) and h5py of /usr/bin/python3; writes a PNG.
 """
@@ -87,6 +89,8 @@ def main():
                 ax.plot([xi], [ui], "v", color=c, ms=9, mfc="none")
             elif fl == "non_monotone":
                 ax.plot([xi], [vi], "x", color="red", ms=10, mew=2)
+            elif fl == "incomplete" and np.isfinite(vi):
+                ax.plot([xi], [vi], "s", color=c, ms=10, mfc="none")
             if fl != "ok":
                 flagged.append(fl)
     if xname:
@@ -102,7 +106,8 @@ def main():
     handles, labels = ax.get_legend_handles_labels()
     marks = {"above_range": ("^", "limit above the range (lower bound)"),
              "below_range": ("v", "fails at the lowest value"),
-             "non_monotone": ("x", "pass/fail alternate (non-monotone)")}
+             "non_monotone": ("x", "pass/fail alternate (non-monotone)"),
+             "incomplete": ("s", "incomplete: cases without a result, or bracket wider than the tolerance")}
     for fl in sorted(set(flagged)):
         if fl in marks:
             (h,) = ax.plot([], [], marks[fl][0], color="gray", mfc="none", ms=8)

@@ -5,7 +5,7 @@ as the seed paper's Figures 25 and 26.
     scripts/plot_transport_sweep.py DIR [-o OUTDIR] [--bin build/openkrash]
 
 Reads the sweep through the command line (`openkrash query DIR envelope
---format csv` and `openkrash query DIR cases --format csv`), so it does not
+--format csv` and `openkrash query DIR cases --columns all --format csv`), so it does not
 depend on the layout of results.h5, and writes:
   OUTDIR/transport_envelope.png  survivable sink speed against pitch, one
       line per lower-lobe crush strength, each point marked by the criterion
@@ -35,8 +35,9 @@ STATION_IN = 130.0
 
 
 def query(binary, d, what):
-    out = subprocess.run([binary, "query", str(d), what, "--format", "csv"], capture_output=True, text=True,
-                         check=True).stdout
+    # Every column: the crush metrics are not among the cases' default columns.
+    out = subprocess.run([binary, "query", str(d), what, "--columns", "all", "--format", "csv"], capture_output=True,
+                         text=True, check=True).stdout
     return list(csv.DictReader(io.StringIO(out)))
 
 

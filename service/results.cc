@@ -37,6 +37,8 @@ std::string Query(const QueryArgs& args, int error_status) {
     throw ApiError(error_status, e.what());
   } catch (const InputError& e) {
     throw ApiError(error_status, e.what());
+  } catch (const DamagedCaseFile& e) {
+    throw ApiError(409, e.what());
   }
   return out.str();
 }
@@ -44,7 +46,12 @@ std::string Query(const QueryArgs& args, int error_status) {
 void RequireRunFile(const std::string& dir, const std::string& case_id) {
   if (FileExists(CaseRunPath(dir, case_id))) return;
   if (FileExists(CaseFailPath(dir, case_id))) {
-    const std::optional<CaseResult> r = ReadCaseResult(dir, case_id);
+    std::optional<CaseResult> r;
+    try {
+      r = ReadCaseResult(dir, case_id);
+    } catch (const DamagedCaseFile& e) {
+      throw ApiError(409, "case " + case_id + ": damaged: " + e.what());
+    }
     throw ApiError(409, "case " + case_id + ": " + (r ? r->status + ", no run file: " + r->message : "no run file"));
   }
   throw ApiError(404, "no finished case '" + case_id + "' in this sweep");
@@ -70,7 +77,7 @@ std::string Envelope(const std::string& dir, const std::string& format) {
 }
 
 std::string Cases(const std::string& dir, const std::string& format, const std::string& where,
-                  const std::vector<std::string>& columns) {
+                  const std::vector<std::string>& columns, bool units_row) {
   CheckFormat(format);
   QueryArgs a;
   a.dir = dir;
@@ -78,6 +85,7 @@ std::string Cases(const std::string& dir, const std::string& format, const std::
   a.format = format;
   a.where = where;
   a.columns = columns;
+  a.units_row = units_row;
   return Query(a, 400);
 }
 

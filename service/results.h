@@ -23,7 +23,7 @@ namespace openkrash::service {
 
 std::string Envelope(const std::string& dir, const std::string& format);
 std::string Cases(const std::string& dir, const std::string& format, const std::string& where,
-                  const std::vector<std::string>& columns);
+                  const std::vector<std::string>& columns, bool units_row = false);
 std::string Case(const std::string& dir, const std::string& case_id, const std::string& format);
 std::string Channel(const std::string& dir, const std::string& case_id, const std::string& channel,
                     const std::string& format);

@@ -254,8 +254,12 @@ void Routes::Install(httplib::Server* server) {
       const std::string id = sweep_id(req);
       const std::string format = Param(req, "format", "json"), where = Param(req, "where");
       const std::string columns = Param(req, "columns");
-      res.set_content(cached(id, "cases?" + format + "\n" + where + "\n" + columns,
-                             [&] { return Cases(results_dir(id), format, where, SplitColumns(columns)); }),
+      const std::string units_row = Param(req, "units_row");
+      if (!units_row.empty() && units_row != "0" && units_row != "1")
+        throw ApiError(400, "units_row: must be 0 or 1, got '" + units_row + "'", "");
+      res.set_content(cached(id, "cases?" + format + "\n" + where + "\n" + columns + "\n" + units_row,
+                             [&] { return Cases(results_dir(id), format, where, SplitColumns(columns),
+                                                units_row == "1"); }),
                       ContentTypeOf(format));
     });
   });

@@ -159,6 +159,7 @@ void File::Close() {
   FileState& s = *state_;
   std::string error;
   try {
+    if (s.checksum) SetAttr("/", kDataChecksumAttr, CombineChecksums(s.sums));
     FinishScales(s);
   } catch (const Error& e) {
     error = e.what();
@@ -174,6 +175,7 @@ FileImage File::CloseToImage() {
   const std::string root;
   const Where where{s.path, root};
   if (!s.in_memory) Fail(where, "CloseToImage needs a file made by CreateInMemory", false);
+  if (s.checksum) SetAttr("/", kDataChecksumAttr, CombineChecksums(s.sums));
   FinishScales(s);
   ReleaseCached(s);
   // (H5Fget_file_image is no use here: HDF5 1.10 zeroes the superblock's
@@ -293,6 +295,38 @@ std::vector<Entry> File::List(const std::string& path) const {
   return out;
 }
 
+std::vector<DatasetInfo> File::ListDatasets(const std::string& path) const {
+  FileState& s = state();
+  const std::string p = NormalizePath(path);
+  const Where where{s.path, p};
+  Handle group(CheckId(H5Gopen2(s.file.get(), p.c_str(), H5P_DEFAULT), where, "cannot open group"));
+  std::vector<LinkRow> links;
+  hsize_t index = 0;
+  Check(H5Literate(group.get(), H5_INDEX_NAME, H5_ITER_INC, &index, CollectLink, &links), where,
+        "cannot list group");
+  std::vector<DatasetInfo> out;
+  for (const LinkRow& link : links) {
+    if (link.type != H5L_TYPE_HARD && link.type != H5L_TYPE_SOFT) continue;
+    const hid_t obj = H5Oopen(group.get(), link.name.c_str(), H5P_DEFAULT);
+    if (obj < 0) {
+      H5Eclear2(H5E_DEFAULT);
+      continue;
+    }
+    Handle held(obj);
+    if (H5Iget_type(obj) != H5I_DATASET) continue;
+    const std::string child = (p == "/" ? "/" : p + "/") + link.name;
+    const Where at{s.path, child};
+    DatasetInfo info;
+    info.name = link.name;
+    Handle space(CheckId(H5Dget_space(obj), at, "H5Dget_space"));
+    info.dims = FromHsize(SpaceDims(space.get(), at));
+    Handle type(CheckId(H5Dget_type(obj), at, "H5Dget_type"));
+    info.numeric = IsNumericType(type.get());
+    out.push_back(std::move(info));
+  }
+  return out;
+}
+
 void File::Remove(const std::string& path) {
   FileState& s = state();
   const std::string p = NormalizePath(path);
@@ -307,6 +341,7 @@ void File::Remove(const std::string& path) {
     s.last_path.clear();
   }
   Check(H5Ldelete(s.file.get(), p.c_str(), H5P_DEFAULT), Where{s.path, p}, "cannot remove link");
+  ForgetData(s, p);
 }
 
 namespace {
@@ -372,6 +407,7 @@ void WriteContiguous(FileState& s, const std::string& path, hid_t file_type, hid
   if (Product(d) > 0)
     Check(H5Dwrite(dataset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), where,
           "cannot write dataset");
+  RecordData(s, p, data, Product(d) * H5Tget_size(mem_type));
   WriteUnitsAndDescription(s, dataset.get(), units, description, where);
   KeepLast(s, p, std::move(dataset));
 }
@@ -436,6 +472,7 @@ void File::WriteChunked(const std::string& path, const ChunkedArray& a, const st
     Check(H5Dwrite_chunk(dataset.get(), H5P_DEFAULT, 0, offset.data(), a.ends[k] - begin, a.bytes.data() + begin),
           where, "cannot write chunk");
   }
+  RecordData(s, p, a.crc32, Product(dims) * a.element_bytes);
   WriteUnitsAndDescription(s, dataset.get(), units, description, where);
   KeepLast(s, p, std::move(dataset));
 }
@@ -454,6 +491,7 @@ void File::WriteArray(const std::string& path, const std::vector<std::string>& v
   if (!values.empty())
     Check(H5Dwrite(dataset.get(), type, H5S_ALL, H5S_ALL, StringDxpl(s, where), ptrs.data()), where,
           "cannot write dataset");
+  RecordStrings(s, p, ptrs);
   WriteUnitsAndDescription(s, dataset.get(), "", description, where);
   KeepLast(s, p, std::move(dataset));
 }
@@ -468,6 +506,7 @@ void File::WriteString(const std::string& path, std::string_view text, const std
   const char* ptr = owned.c_str();
   Check(H5Dwrite(dataset.get(), type, H5S_ALL, H5S_ALL, StringDxpl(s, where), &ptr), where,
         "cannot write dataset");
+  RecordStrings(s, p, {ptr});
   WriteUnitsAndDescription(s, dataset.get(), "", description, where);
   KeepLast(s, p, std::move(dataset));
 }

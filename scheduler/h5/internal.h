@@ -7,7 +7,9 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <map>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <unordered_map>
 #include <algorithm>
@@ -113,7 +115,22 @@ struct FileState {
   Handle string_dxpl;   // small type-conversion buffer
   Handle gcpl;          // groups without timestamps
   std::vector<std::pair<std::vector<hsize_t>, Handle>> chunked_dcpls[2];  // by codec, chunk shape
+  // EnableDataChecksum: the CRC-32 and byte count of every dataset written,
+  // by normalized path (checksum.cc).
+  bool checksum = false;
+  std::map<std::string, std::pair<uint32_t, uint64_t>> sums;
 };
+
+// Data checksum (checksum.cc): records the values of a dataset just
+// written, if the file keeps a checksum, and combines the records into the
+// value of the root attribute (h5file.h, "Data checksum").
+void RecordData(FileState& s, const std::string& p, const void* data, size_t bytes);
+void RecordData(FileState& s, const std::string& p, uint32_t crc, size_t bytes);
+void RecordStrings(FileState& s, const std::string& p, const std::vector<const char*>& values);
+void ForgetData(FileState& s, const std::string& p);  // p and everything below it
+// CRC-32 of C strings, each with its NUL; `bytes` gets the count.
+uint32_t StringsCrc(const std::vector<const char*>& values, uint64_t* bytes);
+int64_t CombineChecksums(const std::map<std::string, std::pair<uint32_t, uint64_t>>& sums);
 
 // Whether an attribute `name` may exist on the object at `p` (so that
 // writing it must replace it); records it as written.

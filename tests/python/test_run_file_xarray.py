@@ -118,7 +118,7 @@ def sweep_and_stack(tmp):
     out = tmp / "sweep"
     r = run("sweep", str(sweep), "-o", str(out), "-j", "2", "--no-progress")
     check(r.returncode == 0, f"sweep: {r.returncode} {r.stderr}")
-    r = run("query", str(out), "cases", "--format", "json")
+    r = run("query", str(out), "cases", "--columns", "all", "--format", "json")
     cases = json.loads(r.stdout)
     check(len(cases) == 2, "two cases")
     check(all(c["pass:springs/pad/max_crush:max"] == 1 for c in cases), "criterion column by the metric's name")

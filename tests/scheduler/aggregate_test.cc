@@ -189,11 +189,12 @@ TEST_CASE("results.h5 holds a row per case with parameters, metrics, criteria an
   const auto& ids = t.columns[t.Find("id")].s;
   for (size_t i = 0; i < t.rows; ++i) {
     if (k[i] < 0) {
-      // An invalid model fails every criterion; its status says why.
+      // An invalid model has no result: every criterion unknown, never
+      // failed; its status says why.
       CHECK(status[i] == "invalid");
-      CHECK(pass[i] == 0);
-      CHECK(gpass[i] == 0);
-      CHECK(upass[i] == 0);
+      CHECK(pass[i] == -1);
+      CHECK(gpass[i] == -1);
+      CHECK(upass[i] == -1);
       CHECK(governing[i] == "invalid");
       CHECK_FALSE(f.Exists("/case_files/" + ids[i]));
     } else {
@@ -205,10 +206,79 @@ TEST_CASE("results.h5 holds a row per case with parameters, metrics, criteria an
   }
   const h5::Table env = f.ReadTable("/envelopes/vertical_velocity");
   REQUIRE(env.rows == 2);
-  CHECK(env.columns[env.Find("flag")].s[0] == "below_range");  // k = -1: invalid everywhere
+  // k = -1: invalid everywhere, so nothing is known of its limit.
+  CHECK(env.columns[env.Find("flag")].s[0] == "incomplete");
+  CHECK(std::isnan(env.columns[env.Find("vertical_velocity")].f[0]));
   CHECK(env.columns[env.Find("governing")].s[0] == "invalid");
   CHECK(env.columns[env.Find("flag")].s[1] == "unknown");
   CHECK(env.columns[env.Find("notes")].s[1].find("first_rupture_t") != std::string::npos);
+}
+
+TEST_CASE("invalid cases beside finished ones are no result: they do not cut the envelope, the row is "
+          "incomplete",
+          "[aggregate][envelope]") {
+  // Sink rates 1, 3, 5, 7 on k = 2.5e5 (limit 5.68 m/s), each also with a
+  // negative mass (invalid). Counted as failures, they made the row
+  // below_range, with no value.
+  const fs::path dir = Scratch("invalid_beside");
+  const std::string sweep = WriteSweep(dir, std::string(kCriterion) + R"(
+    "parameters": {"vertical_velocity": {"values": [1, 3, 5, 7]},
+                   "/springs/pad/stiffness": {"values": [2.5e5]},
+                   "/masses/block/mass": {"values": [100, -5]}},
+    "envelope": {"over": ["/springs/pad/stiffness"], "search": "vertical_velocity"})");
+  const SweepReport r = Sweep(sweep, dir / "out");
+  REQUIRE(r.invalid == 4);
+  const ResultsData d = CollectResults((dir / "out").string());
+  REQUIRE(d.envelope_rows.size() == 1);
+  const EnvelopeValue& e = d.envelope_rows[0].value;
+  CHECK(e.flag == "incomplete");
+  CHECK(e.lower == 5);
+  CHECK(e.upper == 7);
+  CHECK(std::abs(e.value - LimitVelocity(2.5e5)) < 0.05);
+  CHECK(e.governing == "masses/block/peak_accel_g:max");
+  CHECK(e.notes.find("no result at 1 (case ") != std::string::npos);
+  CHECK(e.notes.find(": invalid), 3 (case ") != std::string::npos);
+  CHECK(e.cases == 8);
+}
+
+TEST_CASE("a planned case with no file yet makes the rows it would bracket incomplete", "[aggregate][envelope]") {
+  const fs::path dir = Scratch("missing");
+  const std::string sweep = WriteSweep(dir, std::string(kCriterion) + R"(
+    "parameters": {"vertical_velocity": {"values": [1, 3, 5, 7]},
+                   "/springs/pad/stiffness": {"values": [2.5e5]}},
+    "envelope": {"over": ["/springs/pad/stiffness"], "search": "vertical_velocity"})");
+  REQUIRE(Sweep(sweep, dir / "out").finished == 4);
+  const std::string out = (dir / "out").string();
+  CHECK(CollectResults(out).envelope_rows[0].value.flag == "ok");
+  const Manifest m = *ReadManifest(out);
+  fs::remove(CaseRunPath(out, m.cases[3].id));  // v = 7, the first failure: the bracket's top
+  ResultsData d = CollectResults(out);
+  CHECK(d.missing.size() == 1);
+  CHECK(d.envelope_rows[0].value.flag == "incomplete");  // passes up to 5, nothing known to fail
+  CHECK(d.envelope_rows[0].value.notes.find("(case " + m.cases[3].id + ": missing)") != std::string::npos);
+}
+
+TEST_CASE("the aggregation holds a bisection row to the sweep's tolerance", "[aggregate][bisection]") {
+  // Rows judged by hand: pass at 1 and 4, fail at 7; tolerance 0.01.
+  ResultsData data;
+  data.parameter_names = {"vertical_velocity", "k"};
+  data.criteria = {Criterion{"g", "g", Bound::kMax, 30}};
+  data.envelope = EnvelopeDef{{"k"}, "vertical_velocity", "bisection", 0.01};
+  for (double v : {1.0, 4.0, 7.0}) {
+    CaseRow r;
+    r.id = "c" + std::to_string(static_cast<int>(v));
+    r.status = "finished";
+    r.params = {v, 1};
+    r.metrics = {{"g", 5 * v}};
+    r.verdict = EvaluateCase(data.criteria, r.status, r.metrics);
+    data.rows.push_back(r);
+  }
+  std::vector<EnvelopeRow> rows = ComputeEnvelopeRows(data, {});
+  REQUIRE(rows.size() == 1);
+  CHECK(rows[0].value.flag == "incomplete");  // [4, 7] is wider than 0.01: the search stopped early
+  CHECK(rows[0].value.value == Approx(6));     // margins 1/3 and -1/6: 4 + 3 (1/3) / (1/2)
+  data.envelope->tolerance = 3;
+  CHECK(ComputeEnvelopeRows(data, {})[0].value.flag == "ok");
 }
 
 }  // namespace

@@ -67,14 +67,21 @@ TEST_CASE("a criterion whose metric is missing is unknown, never passed", "[crit
   CHECK(EvaluateCase(c, "finished", {{"floor_g_max", 40}}).overall == Verdict::kFail);
 }
 
-TEST_CASE("a diverged or invalid case fails every criterion and its status governs", "[criteria]") {
+TEST_CASE("a case with no result (diverged, invalid, error, damaged) is unknown, never failed, and its status "
+          "governs",
+          "[criteria]") {
   const std::vector<Criterion> c = CriteriaList(Parse(R"({"floor_g_max": 30})"));
-  for (const char* status : {"diverged", "invalid", "error"}) {
-    const CaseVerdict v = EvaluateCase(c, status, {{"floor_g_max", 1}});
-    CHECK(v.overall == Verdict::kFail);
-    CHECK(v.criteria[0].verdict == Verdict::kFail);
-    CHECK(std::isnan(v.margin));
-    CHECK(v.governing == status);
+  for (const char* status : {"diverged", "invalid", "error", "damaged"}) {
+    // Metrics that would fail (40 g) or pass (1 g): neither counts.
+    for (double g : {1.0, 40.0}) {
+      const CaseVerdict v = EvaluateCase(c, status, {{"floor_g_max", g}});
+      CHECK(v.overall == Verdict::kUnknown);
+      CHECK(v.criteria[0].verdict == Verdict::kUnknown);
+      CHECK(std::isnan(v.criteria[0].margin));
+      CHECK(std::isnan(v.margin));
+      CHECK(v.governing == status);
+      CHECK(v.note == std::string("no result: case ") + status);
+    }
   }
 }
 

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include <catch2/catch.hpp>
 
@@ -66,18 +70,88 @@ TEST_CASE("pass and fail alternating along the axis is flagged non_monotone, not
   CHECK(e.notes.find("passes again at 3") != std::string::npos);
 }
 
-TEST_CASE("a diverged first failure is not interpolated: the value is the last pass", "[envelope]") {
-  EnvelopePoint bad;
-  bad.search = 3;
-  bad.verdict = Verdict::kFail;
-  bad.margins = {std::nan("")};
-  bad.status = "diverged";
-  bad.id = "cdead";
-  const EnvelopeValue e = ComputeEnvelope({Point(1, 0.5), Point(2, 0.2), bad}, {"g"});
+// A case without a result (its status is not "finished").
+EnvelopePoint NoResult(double s, const char* status, const char* id) {
+  EnvelopePoint p;
+  p.search = s;
+  p.verdict = Verdict::kUnknown;
+  p.margins = {std::nan("")};
+  p.status = status;
+  p.id = id;
+  return p;
+}
+
+TEST_CASE("a case without a result never counts as a failure: a diverged case above the passes is no upper "
+          "bound",
+          "[envelope]") {
+  // Passes at 1 and 2, diverged at 3: nothing is known to fail.
+  const EnvelopeValue e = ComputeEnvelope({Point(1, 0.5), Point(2, 0.2), NoResult(3, "diverged", "cdead")}, {"g"});
+  CHECK(e.flag == "incomplete");
+  CHECK(e.value == 2);  // the last pass: a lower bound, as for above_range
+  CHECK(e.lower == 2);
+  CHECK(std::isnan(e.upper));
+  CHECK(e.notes.find("no result at 3 (case cdead: diverged)") != std::string::npos);
+}
+
+TEST_CASE("an errored or invalid case below the first failure does not cut the envelope there: the row is "
+          "incomplete",
+          "[envelope]") {
+  // margin (3.5 - s) / 3.5; an error at 2, an invalid case at 1.5.
+  std::vector<EnvelopePoint> pts;
+  for (int s = 1; s <= 5; ++s) pts.push_back(Point(s, (3.5 - s) / 3.5));
+  pts.push_back(NoResult(2, "error", "cerr"));
+  pts.push_back(NoResult(1.5, "invalid", "cinv"));
+  const EnvelopeValue e = ComputeEnvelope(pts, {"g"});
+  CHECK(e.flag == "incomplete");
+  CHECK(e.lower == 3);  // not 1, as when the error counted as a failure
+  CHECK(e.upper == 4);
+  CHECK(e.value == Approx(3.5));
+  CHECK(e.governing == "g");
+  CHECK(e.notes.find("no result at 1.5 (case cinv: invalid), 2 (case cerr: error)") != std::string::npos);
+  CHECK(e.points == 6);
+  CHECK(e.cases == 7);
+}
+
+TEST_CASE("cases without a result above the first failure change nothing", "[envelope]") {
+  // Also at the first failure's own value: that value fails whatever the other case says.
+  const EnvelopeValue e = ComputeEnvelope(
+      {Point(1, 0.5), Point(2, -0.5), NoResult(2, "error", "c2"), NoResult(3, "missing", "c3")}, {"g"});
   CHECK(e.flag == "ok");
-  CHECK(e.value == 2);
-  CHECK(e.governing == "diverged");
-  CHECK(e.notes.find("diverged") != std::string::npos);
+  CHECK(e.value == Approx(1.5));
+}
+
+TEST_CASE("below_range needs a result at every value under the first failure", "[envelope]") {
+  CHECK(ComputeEnvelope({Point(2, -0.1), NoResult(3, "error", "c3")}, {"g"}).flag == "below_range");
+  const EnvelopeValue e = ComputeEnvelope({NoResult(1, "missing", "c1"), Point(2, -0.1)}, {"g"});
+  CHECK(e.flag == "incomplete");
+  CHECK(std::isnan(e.value));
+  CHECK(e.upper == 2);
+}
+
+TEST_CASE("a combination whose cases all lack a result is incomplete, with no value, and the status governs",
+          "[envelope]") {
+  const EnvelopeValue e = ComputeEnvelope({NoResult(1, "invalid", "a"), NoResult(2, "invalid", "b")}, {"g"});
+  CHECK(e.flag == "incomplete");
+  CHECK(std::isnan(e.value));
+  CHECK(std::isnan(e.lower));
+  CHECK(std::isnan(e.upper));
+  CHECK(e.governing == "invalid");
+  CHECK(e.notes.find("no case of this combination has a result") != std::string::npos);
+}
+
+TEST_CASE("a bracket wider than the tolerance is incomplete, and one as wide as the tolerance is ok", "[envelope]") {
+  const std::vector<EnvelopePoint> pts = {Point(1, 0.5), Point(1.5, 0.2), Point(2, -0.2)};
+  CHECK(ComputeEnvelope(pts, {"g"}, 0.5).flag == "ok");
+  CHECK(ComputeEnvelope(pts, {"g"}, 0).flag == "ok");  // no tolerance given
+  const EnvelopeValue e = ComputeEnvelope(pts, {"g"}, 0.25);
+  CHECK(e.flag == "incomplete");
+  CHECK(e.value == Approx(1.75));  // still the interpolated crossing
+  CHECK(e.notes.find("bracket [1.5, 2] is wider than the tolerance 0.25") != std::string::npos);
+  // Halving 6 down to 6/2^4 = 0.375 leaves a bracket that rounding may put a hair above it.
+  CHECK(WithinTolerance(0.375 * (1 + 1e-12), 0.375));
+  CHECK_FALSE(WithinTolerance(0.376, 0.375));
+  // above_range and below_range have no bracket to measure.
+  CHECK(ComputeEnvelope({Point(1, 0.5), Point(9, 0.1)}, {"g"}, 0.1).flag == "above_range");
 }
 
 TEST_CASE("an unknown criterion makes the envelope unknown and names it", "[envelope]") {
@@ -140,6 +214,29 @@ TEST_CASE("bisection stops after two runs when the range does not bracket the li
   CHECK_FALSE(above.Report(7, true));
   CHECK_FALSE(above.Report(1, true));
   CHECK(above.outcome() == BisectionSearch::Outcome::kAboveRange);
+}
+
+TEST_CASE("docs/results-format.md lists exactly the envelope flags the aggregation writes", "[envelope][docs]") {
+  const std::string path = std::string(OPENKRASH_SOURCE_DIR) + "/docs/results-format.md";
+  std::ifstream in(path);
+  REQUIRE(in);
+  std::string doc(std::istreambuf_iterator<char>(in), {});
+  const std::string begin = "<!-- BEGIN GENERATED: envelope flags (tests/scheduler/envelope_test.cc) -->\n";
+  const std::string end = "<!-- END GENERATED: envelope flags -->";
+  const size_t a = doc.find(begin), b = doc.find(end);
+  REQUIRE(a != std::string::npos);
+  REQUIRE(b != std::string::npos);
+  const std::string have = doc.substr(a + begin.size(), b - a - begin.size());
+  const std::string want = "\n" + EnvelopeFlagsMarkdown() + "\n";
+  if (have != want && std::getenv("OPENKRASH_UPDATE_DOCS")) {
+    doc.replace(a + begin.size(), b - a - begin.size(), want);
+    std::ofstream(path) << doc;
+    return;
+  }
+  INFO("run OPENKRASH_UPDATE_DOCS=1 build/tests/scheduler_tests \"docs/results-format.md*\" to regenerate");
+  CHECK(have == want);
+  for (const char* flag : {"ok", "above_range", "below_range", "non_monotone", "incomplete", "unknown", "no_data"})
+    CHECK(want.find(std::string("`") + flag + "`") != std::string::npos);
 }
 
 }  // namespace

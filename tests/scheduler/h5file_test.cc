@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 #include <hdf5_hl.h>
+#include <zlib.h>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -743,6 +744,94 @@ TEST_CASE("a file built in memory and committed holds exactly what the same "
   CHECK(disk.find("/masses/floor/position dataset") != std::string::npos);
   CHECK(disk.find("@status") != std::string::npos);
   CHECK(ReaderView(dir / "memory.h5") == disk);
+}
+
+// The data checksum's record of one dataset (h5file.h): path, NUL, CRC-32
+// of the stored bytes (4 bytes LE), byte count (8 bytes LE), by zlib's CRC
+// (an implementation apart from the layer's libdeflate).
+std::string ChecksumRecord(const std::string& path, const void* data, size_t bytes) {
+  const uint32_t crc = static_cast<uint32_t>(crc32(0, static_cast<const Bytef*>(data), static_cast<uInt>(bytes)));
+  std::string r = path + '\0';
+  for (int k = 0; k < 4; ++k) r += static_cast<char>((crc >> (8 * k)) & 0xff);
+  for (int k = 0; k < 8; ++k) r += static_cast<char>((static_cast<uint64_t>(bytes) >> (8 * k)) & 0xff);
+  return r;
+}
+
+TEST_CASE("the data checksum is CRC-32 over one record per dataset in path order") {
+  TempDir dir;
+  const double a[3] = {1, 2, 3};
+  const float b[2] = {0.5f, -4.0f};
+  {
+    File f = File::Create(dir / "sum.h5");
+    f.EnableDataChecksum();
+    f.WriteArray("z/b", b, {2}, "", "");  // written first, listed last: path order
+    f.WriteArray("a", a, {3}, "m", "");
+    f.WriteArray("ids", std::vector<std::string>{"x", "yz"}, "");
+    f.WriteTable("t", SampleTable(), "");  // compound tables are not covered
+    f.Close();
+  }
+  const std::string strings = std::string("x") + '\0' + "yz" + '\0';
+  const std::string records = ChecksumRecord("/a", a, sizeof a) +
+                              ChecksumRecord("/ids", strings.data(), strings.size()) +
+                              ChecksumRecord("/z/b", b, sizeof b);
+  const int64_t want = static_cast<int64_t>(
+      crc32(0, reinterpret_cast<const Bytef*>(records.data()), static_cast<uInt>(records.size())));
+  const File f = File::OpenReadOnly(dir / "sum.h5");
+  CHECK(f.ReadAttrInt("/", kDataChecksumAttr) == want);
+  CHECK(f.ComputeDataChecksum() == want);
+}
+
+TEST_CASE("the data checksum recorded as arrays are written equals the one read back, on disk and in memory, "
+          "and one flipped bit of a value changes it") {
+  TempDir dir;
+  {
+    File f = File::Create(dir / "disk.h5");
+    f.EnableDataChecksum();
+    WriteSampleContent(f);
+    f.WriteArray("dropped", std::vector<double>{1, 2}, "", "");
+    f.Remove("dropped");  // forgotten with its link
+    f.Close();
+  }
+  {
+    AtomicOutput out(dir / "memory.h5");
+    File f = File::CreateInMemory(out.temp_path(), 64 << 10);
+    f.EnableDataChecksum();
+    WriteSampleContent(f);
+    const FileImage image = f.CloseToImage();
+    out.CommitBytes(image.data(), image.size());
+  }
+  {
+    File f = File::Create(dir / "plain.h5");
+    WriteSampleContent(f);
+  }
+  const int64_t stored = File::OpenReadOnly(dir / "disk.h5").ReadAttrInt("/", kDataChecksumAttr);
+  CHECK(File::OpenReadOnly(dir / "disk.h5").ComputeDataChecksum() == stored);
+  CHECK(File::OpenReadOnly(dir / "memory.h5").ReadAttrInt("/", kDataChecksumAttr) == stored);
+  CHECK(File::OpenReadOnly(dir / "memory.h5").ComputeDataChecksum() == stored);
+  CHECK_FALSE(File::OpenReadOnly(dir / "plain.h5").HasAttr("/", kDataChecksumAttr));
+  CHECK(File::OpenReadOnly(dir / "plain.h5").ComputeDataChecksum() == stored);  // same data
+
+  // One bit of one stored double: HDF5's metadata checksums do not see it.
+  haddr_t offset = 0;
+  {
+    const File f = File::OpenReadOnly(dir / "disk.h5");
+    const hid_t ds = H5Dopen2(f.id(), "/masses/floor/awkward", H5P_DEFAULT);
+    REQUIRE(ds >= 0);
+    offset = H5Dget_offset(ds);
+    H5Dclose(ds);
+  }
+  REQUIRE(offset != HADDR_UNDEF);
+  {
+    std::fstream io(dir / "disk.h5", std::ios::in | std::ios::out | std::ios::binary);
+    io.seekg(static_cast<std::streamoff>(offset) + 3);
+    char c = 0;
+    io.get(c);
+    io.seekp(static_cast<std::streamoff>(offset) + 3);
+    io.put(static_cast<char>(c ^ 0x10));
+  }
+  const File f = File::OpenReadOnly(dir / "disk.h5");
+  CHECK(f.ReadAttrInt("/", kDataChecksumAttr) == stored);
+  CHECK(f.ComputeDataChecksum() != stored);
 }
 
 TEST_CASE("an in-memory file closed without CloseToImage leaves nothing, and "

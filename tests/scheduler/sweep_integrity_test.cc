@@ -98,6 +98,8 @@ TEST_CASE("a directory made before readable ids keeps its case ids and resumes w
     for (const auto& [name, v] : c["parameters"].items()) params.emplace_back(name, v.get<double>());
     const std::string old_id = CaseId(params);
     fs::rename(out / "cases" / (c["id"].get<std::string>() + ".h5"), out / "cases" / (old_id + ".h5"));
+    // The file names its case by the id it was written under.
+    h5::File(h5::File::OpenReadWrite((out / "cases" / (old_id + ".h5")).string())).SetAttr("/", "case_id", old_id);
     c["id"] = old_id;
   }
   for (const char* key : {"identity", "case_ids", "sweep_text", "case_count", "cases_listed"}) m.erase(key);

@@ -113,6 +113,12 @@ class ApiTest(unittest.TestCase):
             self.assertEqual(got[2].decode(), cli("query", sdir, "envelope", "--format", fmt).stdout)
             got = self.server.request("GET", "/api/sweeps/%s/cases?format=%s" % (self.sweep_id, fmt))
             self.assertEqual(got[2].decode(), cli("query", out, "cases", "--format", fmt).stdout)
+        for query in ("columns=all&format=csv", "columns=id,floor_g_max&format=csv&units_row=1"):
+            got = self.server.request("GET", "/api/sweeps/%s/cases?%s" % (self.sweep_id, query))
+            args = ["--columns", "all"] if "all" in query else ["--columns", "id,floor_g_max", "--units-row"]
+            self.assertEqual(got[2].decode(), cli("query", out, "cases", "--format", "csv", *args).stdout, query)
+        self.assertIn("floor_g_max", got[2].decode().splitlines()[0])
+        self.assertEqual(got[2].decode().splitlines()[1], ",g")
         where = "pass == 1 and vertical_velocity > 2"
         got = self.server.request("GET", "/api/sweeps/%s/cases?format=csv&columns=id,pass&where=%s" %
                                   (self.sweep_id, urllib.parse.quote(where)))
@@ -172,14 +178,14 @@ class ApiTest(unittest.TestCase):
         sid = self.server.submit(doc)["id"]
         s = self.server.wait_status(sid)
         out = self.cli_run("failing", doc)
-        rows = json.loads(cli("query", out, "cases", "--format", "json").stdout)
+        rows = json.loads(cli("query", out, "cases", "--columns", "all", "--format", "json").stdout)
         self.assertEqual(s["failed"], sum(1 for r in rows if r["status"] != "finished"))
         self.assertEqual(s["failed"], 4)
         # The message of an invalid case names the model file where each ran.
         columns = ",".join(c for c in rows[0] if c != "message")
         got = self.server.request("GET", "/api/sweeps/%s/cases?format=csv&columns=%s" % (sid, columns))[2].decode()
         self.assertEqual(got, cli("query", out, "cases", "--format", "csv", "--columns", columns).stdout)
-        served = self.server.json("GET", "/api/sweeps/%s/cases?format=json" % sid)
+        served = self.server.json("GET", "/api/sweeps/%s/cases?format=json&columns=all" % sid)
         model_here = os.path.join(self.data, "sweeps", sid, "model.json")
         model_there = os.path.join(os.path.dirname(out), "model.json")
         self.assertEqual([r["message"].replace(model_here, "MODEL") for r in served],
