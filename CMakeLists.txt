@@ -60,10 +60,30 @@ target_compile_options(openkrash_engine PRIVATE -fno-math-errno)
 # scheduler/h5/ is the HDF5 layer: the only sources that include <hdf5.h>.
 file(GLOB SCHED_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scheduler/*.cc
   ${CMAKE_SOURCE_DIR}/scheduler/h5/*.cc)
-add_library(openkrash_sched STATIC ${SCHED_SOURCES})
+# MPI ranks for `openkrash sweep` under mpirun/srun (docs/cluster.md):
+# scheduler/mpi/ holds every MPI call; without MPI, no_mpi.cc stands in.
+# One binary either way: without mpirun it never initialises MPI.
+find_package(MPI COMPONENTS C QUIET)
+include(CMakeDependentOption)
+cmake_dependent_option(OPENKRASH_MPI "Build MPI ranks into `openkrash sweep` (mpirun)" ON "MPI_C_FOUND" OFF)
+if(OPENKRASH_MPI)
+  file(GLOB MPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scheduler/mpi/*.cc)
+  list(FILTER MPI_SOURCES EXCLUDE REGEX "/no_mpi\\.cc$")
+  message(STATUS "OpenKRASH: MPI ranks with ${MPI_C_LIBRARIES} (MPI ${MPI_C_VERSION})")
+else()
+  set(MPI_SOURCES ${CMAKE_SOURCE_DIR}/scheduler/mpi/no_mpi.cc)
+  message(STATUS "OpenKRASH: no MPI (install libopenmpi-dev for mpirun sweeps)")
+endif()
+add_library(openkrash_sched STATIC ${SCHED_SOURCES} ${MPI_SOURCES})
 target_include_directories(openkrash_sched PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(openkrash_sched PUBLIC openkrash_engine nlohmann_json::nlohmann_json
   spdlog::spdlog TBB::tbb ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES} PkgConfig::LIBDEFLATE Threads::Threads)
+if(OPENKRASH_MPI)
+  target_link_libraries(openkrash_sched PRIVATE MPI::MPI_C)
+  # The C API only: <mpi.h> in C++ would otherwise pull in the deprecated
+  # C++ bindings (libmpi_cxx).
+  target_compile_definitions(openkrash_sched PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+endif()
 target_compile_definitions(openkrash_sched PUBLIC ${HDF5_DEFINITIONS})
 
 # --- the sweep service: HTTP API, queue, web page (docs/service.md) -----------

@@ -37,7 +37,12 @@ struct CasePool::Impl {
 
   Impl(const SweepPlan& p, std::string d, int jobs, const std::atomic<bool>* c, CaseCallback obs,
        CasePoolOptions opt)
-      : plan(p), dir(std::move(d)), cancel(c), observer(std::move(obs)), options(opt), arena(ResolveJobs(jobs)) {}
+      : plan(p),
+        dir(std::move(d)),
+        cancel(c),
+        observer(std::move(obs)),
+        options(opt),
+        arena(ResolveJobs(jobs), opt.caller_joins ? 1 : 0) {}
 
   bool cancelled() const { return cancel && cancel->load(std::memory_order_relaxed); }
 
@@ -108,7 +113,7 @@ void CasePool::Submit(const CaseParams& params, CaseCallback on_done) {
     return;
   }
   e.waiting.push_back(std::move(on_done));
-  I.order.push_back(pc);
+  if (I.options.remember_results) I.order.push_back(pc);
   lock.unlock();
   I.arena.execute([&] { I.group.run([&I, pc = std::move(pc)] { I.Execute(pc); }); });
 }

@@ -46,15 +46,32 @@ namespace openkrash {
 
 using CaseCallback = std::function<void(const CaseResult&)>;
 
+// What the bisection search needs of a pool (RunBisectionSweep): submit a
+// case with a callback for its result, wait for all, and whether the sweep
+// was cancelled. A CasePool is one; under MPI, rank 0's dispatcher another
+// (scheduler/mpi/mpi_root.h), which runs the cases on every rank.
+class CaseSubmitter {
+ public:
+  virtual ~CaseSubmitter() = default;
+  virtual void Submit(const CaseParams& params, CaseCallback on_done) = 0;
+  virtual void Wait() = 0;
+  virtual bool cancelled() const = 0;
+};
+
 struct CasePoolOptions {
   // Keep every result to hand to later submissions of the same id (the
   // bisection search); off, a pool holds nothing per finished case.
   bool remember_results = true;
   // Ids recorded on disk that are run again instead of read back.
   const std::unordered_set<std::string>* rerun = nullptr;
+  // The thread that calls Wait() or RunIndexed() runs cases too, in one of
+  // the `jobs` slots. False for a caller that does something else while
+  // the cases run (an MPI rank's message loop submitting them): then all
+  // `jobs` slots are TBB worker threads.
+  bool caller_joins = true;
 };
 
-class CasePool {
+class CasePool : public CaseSubmitter {
  public:
   // `plan` must outlive the pool. jobs <= 0: all cores.
   // `observer` (may be empty) sees every result before the case's callback:
@@ -65,8 +82,8 @@ class CasePool {
   CasePool(const CasePool&) = delete;
   CasePool& operator=(const CasePool&) = delete;
 
-  void Submit(const CaseParams& params, CaseCallback on_done = {});
-  void Wait();
+  void Submit(const CaseParams& params, CaseCallback on_done = {}) override;
+  void Wait() override;
   // Runs case_at(i) for i in [0, count) on the pool's threads, in about
   // index order, skipping indices for which it gives nullopt; returns when
   // all are done or, after a cancel, when the running ones have stopped.
@@ -77,9 +94,9 @@ class CasePool {
   ResultWriter& writer();
   const std::string& dir() const;
   const SweepPlan& plan() const;
-  bool cancelled() const;
+  bool cancelled() const override;
   // Every distinct case submitted so far, in submission order (the manifest
-  // of a bisection sweep lists these).
+  // of a bisection sweep lists these); empty without remember_results.
   std::vector<PlannedCase> Submitted() const;
 
  private:

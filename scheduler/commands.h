@@ -39,6 +39,13 @@ inline constexpr int kExitDiverged = 3;
 // for a text that is not a size.
 std::optional<double> ParseSizeOption(const std::string& option, const std::string& text);
 
+struct SweepOptions;
+struct SweepReport;
+// The sweep options of the command line (throws InputError on a bad
+// --shard or size), and the report's closing lines; returns its exit status.
+SweepOptions SweepOptionsFrom(const SweepArgs& args);
+int PrintSweepReport(const SweepArgs& args, const SweepReport& report);
+
 int CommandRun(const RunArgs& args);
 int CommandCheck(const CheckArgs& args);
 int CommandSweep(const SweepArgs& args);

@@ -11,6 +11,7 @@
 
 #include "scheduler/case_pool.h"
 #include "scheduler/commands.h"
+#include "scheduler/mpi_sweep.h"
 #include "scheduler/stop_signals.h"
 #include "scheduler/sweep_runner.h"
 
@@ -27,7 +28,7 @@ std::optional<double> ParseSizeOption(const std::string& option, const std::stri
   return v;
 }
 
-int CommandSweep(const SweepArgs& a) {
+SweepOptions SweepOptionsFrom(const SweepArgs& a) {
   SweepOptions opt;
   opt.dir = a.output;
   opt.jobs = a.jobs;
@@ -38,14 +39,10 @@ int CommandSweep(const SweepArgs& a) {
   opt.limits.max_output = ParseSizeOption("--max-output", a.max_output);
   opt.limits.max_memory = ParseSizeOption("--max-memory", a.max_memory);
   opt.command = a.command;
-  StopSignals signals;
-  opt.cancel = StopSignals::flag();
-  const SweepSpec spec = LoadSweepFile(a.sweep);
+  return opt;
+}
 
-  spdlog::info("sweep: {} -> {} ({} threads{})", a.sweep, a.output, ResolveJobs(a.jobs),
-               a.shard.empty() ? "" : ", shard " + a.shard);
-  const SweepReport r = RunSweep(spec, opt);
-
+int PrintSweepReport(const SweepArgs& a, const SweepReport& r) {
   if (r.case_seconds > 0)
     spdlog::info("sweep: {:.3g} s in cases, of which {:.3g} s ({:.1f} %) keeping and handing over results; "
                  "result writer busy {:.3g} s",
@@ -59,11 +56,25 @@ int CommandSweep(const SweepArgs& a) {
   if (r.superseded)
     std::printf(", %llu out of date (moved to DIR/superseded/)", static_cast<unsigned long long>(r.superseded));
   std::printf("; %.3g s -> %s\n", r.seconds, a.output.c_str());
+  std::fflush(stdout);
   if (r.ExitStatus() == kExitInterrupted) {
     std::fprintf(stderr, "%s: interrupted: %llu case(s) remain; run the same command again to finish them\n",
                  a.sweep.c_str(), static_cast<unsigned long long>(r.remaining));
   }
   return r.ExitStatus();
+}
+
+int CommandSweep(const SweepArgs& a) {
+  // Under mpirun or srun: one rank of a sweep spread over the ranks.
+  if (const MpiLaunch mpi = DetectMpiLaunch(); mpi.ranks > 1) return CommandSweepMpi(a, mpi);
+  SweepOptions opt = SweepOptionsFrom(a);
+  StopSignals signals;
+  opt.cancel = StopSignals::flag();
+  const SweepSpec spec = LoadSweepFile(a.sweep);
+
+  spdlog::info("sweep: {} -> {} ({} threads{})", a.sweep, a.output, ResolveJobs(a.jobs),
+               a.shard.empty() ? "" : ", shard " + a.shard);
+  return PrintSweepReport(a, RunSweep(spec, opt));
 }
 
 }  // namespace openkrash

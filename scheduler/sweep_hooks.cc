@@ -40,7 +40,7 @@ struct Combination {
 
 struct Driver {
   const SweepSpec* spec;
-  CasePool* pool;
+  CaseSubmitter* pool;
   std::vector<Criterion> criteria;
 
   void Submit(const std::shared_ptr<Combination>& c, double value, const std::shared_ptr<Driver>& self) {
@@ -67,7 +67,7 @@ struct Driver {
 
 }  // namespace
 
-bool RunBisectionSweep(const SweepSpec& spec, const SweepPlan& plan, CasePool& pool, const std::string& dir) {
+bool RunBisectionSweep(const SweepSpec& spec, const SweepPlan& plan, CaseSubmitter& pool, const std::string& dir) {
   (void)dir;
   const Parameter* search = spec.envelope ? spec.FindParameter(spec.envelope->search) : nullptr;
   if (!search || !spec.envelope->tolerance) {

@@ -32,6 +32,7 @@
 #include "scheduler/run_file_reader.h"
 #include "scheduler/restart_file.h"
 #include "scheduler/run_writer.h"
+#include "scheduler/search_order.h"
 #include "scheduler/sweep_check.h"
 
 namespace openkrash {
@@ -469,11 +470,12 @@ void GuardResources(const SweepSpec& spec, const Model& model, const SweepOption
 
 }  // namespace
 
-SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
-  const auto t0 = Clock::now();
+PreparedSweep PrepareSweep(const SweepSpec& spec, const SweepOptions& options) {
   const std::string& dir = options.dir;
+  PreparedSweep prep;
   // Everything that can refuse the sweep comes before DIR is touched.
-  SweepPlan plan = PlanSweepModel(spec);
+  SweepPlan& plan = prep.plan;
+  plan = PlanSweepModel(spec);
   const Model model = CheckSweepAgainstModel(spec, plan);
   GuardResources(spec, model, options);
   PlanSweepCases(spec, &plan);
@@ -481,12 +483,11 @@ SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
   // The directory, ours alone (or this shard's).
   fs::create_directories(dir);
   const std::string shard_name = std::to_string(options.shard.k) + "-of-" + std::to_string(options.shard.n);
-  DirLock lock = DirLock::Acquire(dir, options.shard.n > 1 ? DirLock::Mode::kShard : DirLock::Mode::kExclusive,
-                                  shard_name,
-                                  LockHolderText(options.command.empty() ? "openkrash sweep " + spec.file + " -o " + dir
-                                                                         : options.command));
-  SweepReport report;
-  std::vector<PlannedCase> extra;  // bisection cases found by an earlier run
+  prep.lock.emplace(DirLock::Acquire(
+      dir, options.shard.n > 1 ? DirLock::Mode::kShard : DirLock::Mode::kExclusive, shard_name,
+      LockHolderText(options.command.empty() ? "openkrash sweep " + spec.file + " -o " + dir : options.command)));
+  DirLock& lock = *prep.lock;
+  std::vector<PlannedCase>& extra = prep.extra;  // bisection cases found by an earlier run
   if (std::optional<Manifest> old = ReadManifest(dir, /*generate=*/false)) {
     const std::string program = std::string("openkrash ") + kVersion;
     const bool legacy = old->identity < kManifestIdentity;
@@ -508,7 +509,7 @@ SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
                                 "program version: let them finish first");
         throw InputError(ManifestPath(dir), d);
       }
-      report.superseded = SupersedeCases(dir, old->recipe_hash);
+      prep.superseded = SupersedeCases(dir, old->recipe_hash);
     } else {
       // The directory's cases stand: keep its case id scheme.
       plan.id_scheme = old->case_ids;
@@ -527,8 +528,57 @@ SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
   }
   lock.Share();
 
-  // Recorded failures to run again, and this shard's share of the cases.
-  const std::unordered_set<std::string> retry = CasesToRetry(dir, options.retry_failed);
+  // Recorded failures to run again.
+  prep.retry = CasesToRetry(dir, options.retry_failed);
+  return prep;
+}
+
+void TallyCase(const CaseResult& r, bool bisection, bool rerun, Progress* progress, SweepReport* report) {
+  if (!r.recorded()) return;
+  if (bisection) progress->AddTotal(1);
+  if (r.from_disk && !bisection) progress->CaseSkipped();
+  else progress->CaseDone(!r.ok());
+  if (!r.ok() && !r.from_disk) {
+    const std::string first = r.message.substr(0, r.message.find('\n'));
+    spdlog::warn("sweep: case {}: {}: {}", r.id, r.status, first);
+  }
+  ++report->total;
+  if (r.from_disk) ++report->skipped;
+  else if (rerun) ++report->retried;
+  report->case_seconds += r.seconds;
+  report->write_seconds += r.write_seconds;
+  if (!r.warnings.empty() && report->warned++ == 0) report->first_warning = "case " + r.id + ": " + r.warnings[0];
+  if (r.status == kCaseFinished) ++report->finished;
+  else if (r.status == kCaseDiverged) ++report->diverged;
+  else if (r.status == kCaseInvalid) ++report->invalid;
+  else ++report->errors;
+}
+
+void TallyWriterFailure(const std::string& status, SweepReport* report) {
+  if (status == kCaseDiverged) --report->diverged;
+  else --report->finished;
+  ++report->errors;
+}
+
+bool EveryCaseFinished(const SweepPlan& plan, const std::string& dir) {
+  const std::unordered_set<std::string> now_finished = ListFinishedCases(dir);
+  if (now_finished.size() < plan.case_count()) return false;
+  for (size_t i = 0; i < plan.case_count(); ++i)
+    if (!now_finished.count(plan.Case(i).id)) return false;
+  return true;
+}
+
+SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
+  const auto t0 = Clock::now();
+  const std::string& dir = options.dir;
+  PreparedSweep prep = PrepareSweep(spec, options);
+  const SweepPlan& plan = prep.plan;
+  const std::vector<PlannedCase>& extra = prep.extra;
+  const std::unordered_set<std::string>& retry = prep.retry;
+  SweepReport report;
+  report.superseded = prep.superseded;
+
+  // This shard's share of the cases.
   uint64_t mine = 0;
   for (size_t i = 0; i < plan.case_count(); ++i) mine += options.shard.Takes(i);
 
@@ -537,24 +587,8 @@ SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
   auto observe = [&](const CaseResult& r) {
     if (!r.recorded()) return;
     if (options.on_case) options.on_case(r);
-    if (plan.bisection) progress.AddTotal(1);
-    if (r.from_disk && !plan.bisection) progress.CaseSkipped();
-    else progress.CaseDone(!r.ok());
-    if (!r.ok() && !r.from_disk) {
-      const std::string first = r.message.substr(0, r.message.find('\n'));
-      spdlog::warn("sweep: case {}: {}: {}", r.id, r.status, first);
-    }
     std::lock_guard<std::mutex> lock(mu);
-    ++report.total;
-    if (r.from_disk) ++report.skipped;
-    else if (retry.count(r.id)) ++report.retried;
-    report.case_seconds += r.seconds;
-    report.write_seconds += r.write_seconds;
-    if (!r.warnings.empty() && report.warned++ == 0) report.first_warning = "case " + r.id + ": " + r.warnings[0];
-    if (r.status == kCaseFinished) ++report.finished;
-    else if (r.status == kCaseDiverged) ++report.diverged;
-    else if (r.status == kCaseInvalid) ++report.invalid;
-    else ++report.errors;
+    TallyCase(r, plan.bisection, retry.count(r.id) > 0, &progress, &report);
   };
 
   bool search_complete = true;
@@ -576,11 +610,7 @@ SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
       shard_plan.cases.count = count;
       search_complete = RunBisectionSweep(spec, shard_plan, pool, dir);
       pool.Wait();
-      WriteManifest(dir, MakeManifest(spec, plan, [&] {
-                      std::vector<PlannedCase> all = extra;
-                      for (PlannedCase& c : pool.Submitted()) all.push_back(std::move(c));
-                      return all;
-                    }()));
+      WriteManifest(dir, MakeManifest(spec, plan, SearchOrder(plan, extra, pool.Submitted())));
     } else {
       // Finished cases go through the pool too (read back, not run), so the
       // report counts their statuses; it is cheap next to running them.
@@ -593,11 +623,7 @@ SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
     }
     // Files the result writer could not write: recorded as errors, not as
     // the status the engine reported.
-    for (const ResultWriter::Failure& f : pool.writer().Failures()) {
-      if (f.status == kCaseDiverged) --report.diverged;
-      else --report.finished;
-      ++report.errors;
-    }
+    for (const ResultWriter::Failure& f : pool.writer().Failures()) TallyWriterFailure(f.status, &report);
     report.writer_seconds = pool.writer().busy_seconds();
   }
   progress.Finish();
@@ -606,12 +632,7 @@ SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options) {
   if (!plan.bisection) {
     report.remaining = mine - std::min<uint64_t>(mine, report.total);
     report.all_done = false;
-    if (!report.cancelled) {
-      const std::unordered_set<std::string> now_finished = ListFinishedCases(dir);
-      report.all_done = now_finished.size() >= plan.case_count();
-      for (size_t i = 0; report.all_done && i < plan.case_count(); ++i)
-        if (!now_finished.count(plan.Case(i).id)) report.all_done = false;
-    }
+    if (!report.cancelled) report.all_done = EveryCaseFinished(plan, dir);
   } else {
     report.all_done = search_complete && !report.cancelled && options.shard.n == 1;
     if (report.cancelled) report.remaining = 1;  // unknown how many; at least one

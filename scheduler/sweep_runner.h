@@ -57,12 +57,14 @@
 
 #include "scheduler/case_id.h"
 #include "scheduler/design.h"
+#include "scheduler/dir_lock.h"
 #include "scheduler/resource_guard.h"
 #include "scheduler/sweep_spec.h"
 
 namespace openkrash {
 
-class CasePool;
+class CaseSubmitter;
+class Progress;
 class ResultWriter;
 
 // One case of the plan.
@@ -250,6 +252,33 @@ struct SweepReport {
 // the limits).
 SweepReport RunSweep(const SweepSpec& spec, const SweepOptions& options);
 
+// --- the stages of RunSweep, shared with the MPI sweep (scheduler/mpi/) -----
+
+// What RunSweep has done before the first case runs.
+struct PreparedSweep {
+  SweepPlan plan;                         // id scheme as the directory's
+  std::optional<DirLock> lock;            // held until the sweep ends
+  uint64_t superseded = 0;                // case files moved aside (SweepReport)
+  std::vector<PlannedCase> extra;         // bisection cases an earlier run listed
+  std::unordered_set<std::string> retry;  // recorded failures to run again
+};
+
+// The first half of RunSweep: plan, the checks against the model and the
+// machine, then DIR made and locked, its manifest checked (another sweep
+// refused, another recipe moved aside) and written, stale temporaries
+// removed. Throws InputError as RunSweep does.
+PreparedSweep PrepareSweep(const SweepSpec& spec, const SweepOptions& options);
+
+// What a sweep shows and counts of one recorded case: the progress, a
+// warning line for a failure run now, the report's counts (`rerun`: a
+// recorded failure run again). Not thread-safe.
+void TallyCase(const CaseResult& r, bool bisection, bool rerun, Progress* progress, SweepReport* report);
+// A case whose file the result writer could not write (status as the engine
+// reported it): an error in the report instead.
+void TallyWriterFailure(const std::string& status, SweepReport* report);
+// Every case of a gridded plan has a result under DIR/cases (one scan).
+bool EveryCaseFinished(const SweepPlan& plan, const std::string& dir);
+
 // --- hooks for the aggregation stage (sweep_hooks.cc, replaced there) ------
 
 // Called by RunSweep when every case of the sweep is finished, and only then.
@@ -259,7 +288,8 @@ void OnSweepFinished(const std::string& dir);
 // (plan.cases are the `over` combinations of this shard; AddSearchValue
 // gives a case's search value) and returns once they are all submitted and
 // the pool has been waited on. Returns false if the search is incomplete
-// (cancelled). The placeholder throws InputError on /envelope/method.
-bool RunBisectionSweep(const SweepSpec& spec, const SweepPlan& plan, CasePool& pool, const std::string& dir);
+// (cancelled). `pool` is the sweep's CasePool, or under MPI rank 0's
+// dispatcher (scheduler/mpi/), which hands the cases to the ranks.
+bool RunBisectionSweep(const SweepSpec& spec, const SweepPlan& plan, CaseSubmitter& pool, const std::string& dir);
 
 }  // namespace openkrash

@@ -9,6 +9,7 @@ PACKAGES=(
   python3 python3-h5py python3-numpy python3-matplotlib python3-jsonschema python3-scipy
   python3-xarray python3-h5netcdf
   libcpp-httplib-dev chromium chromium-driver python3-selenium
+  libopenmpi-dev openmpi-bin
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -1,0 +1,23 @@
+// A build without MPI (no libopenmpi-dev at configure time): several copies
+// of `openkrash sweep` under mpirun would each run the whole sweep, so the
+// sweep refuses instead (docs/cluster.md).
+#include <cstdio>
+
+#include "engine/diagnostics.h"
+#include "scheduler/mpi_sweep.h"
+
+namespace openkrash {
+
+bool BuiltWithMpi() { return false; }
+std::string MpiLibraryVersion() { return ""; }
+
+int CommandSweepMpi(const SweepArgs& args, const MpiLaunch& launch) {
+  if (launch.rank == 0)
+    std::fprintf(stderr,
+                 "%s: started as %d MPI ranks (%s), but this openkrash was built without MPI: install "
+                 "libopenmpi-dev and build again, or run one process per shard (--shard K/N)\n",
+                 args.sweep.c_str(), launch.ranks, launch.launcher.c_str());
+  return kExitBadInput;
+}
+
+}  // namespace openkrash
