@@ -5,9 +5,11 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <ctime>
 #include <system_error>
+#include <thread>
 #include <utility>
 
 #include "engine/diagnostics.h"
@@ -51,6 +53,36 @@ void WriteHolder(int fd, const std::string& who) {
   (void)n;
 }
 
+// A shard that finds DIR/.lock held exclusively waits while the holder is
+// another shard setting the directory up: the shards of a Slurm array start
+// at the same moment, and all but the first would otherwise be refused. The
+// holder's text names "--shard"; a text not yet rewritten by a new holder
+// is given a few polls. A whole sweep (or an MPI job's rank 0) holds the
+// lock for its whole run: refused. Returns true with the lock taken
+// exclusively (`alone`) or shared.
+constexpr auto kShardPoll = std::chrono::milliseconds(50);
+constexpr auto kShardSetupWait = std::chrono::minutes(10);  // the set-up of a huge directory
+constexpr int kHolderPolls = 5;
+
+bool HolderIsShard(const std::string& holder) { return holder.find("--shard") != std::string::npos; }
+
+bool WaitForShardSetup(int fd, bool try_exclusive, bool* alone, std::string* holder) {
+  const auto deadline = std::chrono::steady_clock::now() + kShardSetupWait;
+  int not_shard = 0;
+  for (;;) {
+    if (try_exclusive && TryLock(fd, LOCK_EX)) {
+      *alone = true;
+      return true;
+    }
+    if (TryLock(fd, LOCK_SH)) return true;
+    *holder = ReadHolder(fd);
+    if (HolderIsShard(*holder)) not_shard = 0;
+    else if (++not_shard >= kHolderPolls) return false;
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(kShardPoll);
+  }
+}
+
 [[noreturn]] void Busy(const std::string& dir, const std::string& what, const std::string& holder) {
   Diagnostics d;
   d.Error("", what + (holder.empty() ? "" : " (" + holder + ")") +
@@ -76,18 +108,20 @@ DirLock DirLock::Acquire(const std::string& dir, Mode mode, const std::string& s
   lock.dir_ = dir;
   lock.shard_ = mode == Mode::kShard;
   lock.fd_ = OpenLockFile(dir + "/.lock");
+  std::string holder;
   if (TryLock(lock.fd_, LOCK_EX)) {
     lock.alone_ = true;
-    WriteHolder(lock.fd_, who);
-  } else if (mode == Mode::kExclusive || !TryLock(lock.fd_, LOCK_SH)) {
+  } else if (mode == Mode::kExclusive ||
+             !WaitForShardSetup(lock.fd_, /*try_exclusive=*/true, &lock.alone_, &holder)) {
     // A whole sweep wants the directory to itself; a shard can share it with
     // other shards, but not with a whole sweep.
-    const std::string holder = ReadHolder(lock.fd_);
-    const bool shards_running = mode == Mode::kExclusive && holder.find("--shard") != std::string::npos;
+    if (holder.empty()) holder = ReadHolder(lock.fd_);
+    const bool shards_running = mode == Mode::kExclusive && HolderIsShard(holder);
     Busy(dir, shards_running ? "shards of a sweep are running in this directory"
                              : "another openkrash sweep is running in this directory",
          holder);
   }
+  if (lock.alone_) WriteHolder(lock.fd_, who);
   if (lock.shard_) {
     lock.shard_fd_ = OpenLockFile(dir + "/.lock-shard-" + shard);
     if (!TryLock(lock.shard_fd_, LOCK_EX)) {
@@ -114,9 +148,13 @@ DirLock::~DirLock() {
 
 void DirLock::Share() {
   if (!shard_ || !alone_) return;
-  // Not atomic (flock drops the old lock first), so a whole sweep starting
-  // at this instant could take the directory; then this shard stops here.
-  if (!TryLock(fd_, LOCK_SH)) Busy(dir_, "another openkrash sweep took this directory", ReadHolder(fd_));
+  // Not atomic (flock drops the old lock first): another shard starting at
+  // this instant may take it exclusively to set up (this one waits for
+  // it), a whole sweep may take the directory (this shard stops here).
+  bool alone = false;
+  std::string holder;
+  if (!WaitForShardSetup(fd_, /*try_exclusive=*/false, &alone, &holder))
+    Busy(dir_, "another openkrash sweep took this directory", holder.empty() ? ReadHolder(fd_) : holder);
   alone_ = false;
 }
 

@@ -10,7 +10,9 @@
 // exclusively, so shards run side by side, one process per shard. A shard
 // that finds itself alone first holds DIR/.lock exclusively while it sets
 // the directory up (clearing temporaries, moving superseded cases aside),
-// then shares it. A whole-sweep run needs DIR/.lock exclusively.
+// then shares it. A whole-sweep run needs DIR/.lock exclusively. A shard
+// that finds another shard setting up waits for it (the tasks of a Slurm
+// array start together); one that finds a whole sweep is refused.
 //
 // The lock file's text says who holds it ("pid 1234 on node7 since
 // 2026-12-17 18:30:01: openkrash sweep ..."), for the message; the lock

@@ -47,3 +47,13 @@ file(GLOB SERVICE_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/servi
 add_executable(service_tests main.cc ${SERVICE_UNIT_TESTS})
 target_link_libraries(service_tests PRIVATE openkrash_service Catch2::Catch2)
 catch_discover_tests(service_tests TEST_PREFIX "service: " EXTRA_ARGS -w NoTests)
+
+# MPI sweeps (docs/cluster.md): `mpirun -np 2` against one process. The test
+# exits 77, reported as skipped, only when the build has no MPI.
+if(NOT DEFINED OPENKRASH_MPI)
+  set(OPENKRASH_MPI OFF)
+endif()
+add_test(NAME "mpi: test_mpi_sweep" COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_mpi_sweep.py
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties("mpi: test_mpi_sweep" PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
+  ENVIRONMENT "OPENKRASH_BINARY=$<TARGET_FILE:openkrash>;OPENKRASH_SOURCE_DIR=${CMAKE_SOURCE_DIR};OPENKRASH_MPI=${OPENKRASH_MPI}")
