@@ -101,8 +101,26 @@ int main(int argc, char** argv) {
   c_sweep->footer(Footer("  openkrash sweep cases/sweeps/example.json -o results/sweep -j 2\n"
                          "  openkrash sweep heli.json -o runs/heli --shard $SLURM_ARRAY_TASK_ID/16\n"
                          "  openkrash sweep heli.json -o runs/heli --retry-failed  # after fixing the cause\n"
+                         "  mpirun -np 16 --map-by ppr:1:node --bind-to none openkrash sweep heli.json -o runs/heli\n"
                          "Interrupted or killed, the same command finishes the rest; editing the model makes\n"
                          "every case run again (the old ones move to DIR/superseded/).\n"));
+
+  SlurmArgs slurm;
+  auto* c_slurm = app.add_subcommand("slurm", "write Slurm batch scripts for a sweep (job array + merge, or MPI)");
+  c_slurm->add_option("sweep", slurm.sweep, "sweep file (openkrash.sweep/1)")->required();
+  c_slurm->add_option("-o,--output", slurm.output, "result directory (the scripts go to DIR/slurm/)")->required();
+  c_slurm->add_option("--array", slurm.array, "number of shards: array tasks 0..N-1 run --shard K/N")->required();
+  c_slurm->add_option("--partition", slurm.partition, "partition (default: the cluster's)");
+  c_slurm->add_option("--time", slurm.time, "time limit per task, e.g. 2:00:00 (default: the partition's)");
+  c_slurm->add_option("--cpus", slurm.cpus, "CPUs per task, the sweep's -j (default: the site's)");
+  c_slurm->add_option("--nodes", slurm.nodes, "nodes of the MPI script (one rank each)")->default_val(2);
+  c_slurm->add_option("--account", slurm.account, "account to charge");
+  c_slurm->add_option("--mem", slurm.mem, "memory per task or node, e.g. 64G");
+  c_slurm->footer(Footer("  openkrash slurm heli.json -o /scratch/heli --array 16 --partition batch --time 4:00:00 "
+                         "--cpus 64\n"
+                         "  bash /scratch/heli/slurm/submit.sh       # the array, then the merge after it\n"
+                         "  sbatch /scratch/heli/slurm/mpi.sbatch    # or one MPI job\n"
+                         "See docs/cluster.md.\n"));
 
   EnvelopeArgs env;
   auto* c_env = app.add_subcommand("envelope", "rebuild results.h5 and envelopes from finished cases");
@@ -148,6 +166,7 @@ int main(int argc, char** argv) {
     if (*c_run) return CommandRun(run);
     if (*c_check) return CommandCheck(check);
     if (*c_sweep) return CommandSweep(sweep);
+    if (*c_slurm) return CommandSlurm(slurm);
     if (*c_env) return CommandEnvelope(env);
     if (*c_query) return CommandQuery(query);
     if (*c_serve) return service::CommandServe(serve);

@@ -25,6 +25,10 @@ struct SweepArgs {
   int jobs = 0;
   bool force = false, retry_failed = false, no_progress = false;
 };
+struct SlurmArgs {
+  std::string sweep, output, partition, time, account, mem;
+  int array = 0, cpus = 0, nodes = 2;
+};
 struct EnvelopeArgs {
   std::string dir;
 };
@@ -49,6 +53,7 @@ int PrintSweepReport(const SweepArgs& args, const SweepReport& report);
 int CommandRun(const RunArgs& args);
 int CommandCheck(const CheckArgs& args);
 int CommandSweep(const SweepArgs& args);
+int CommandSlurm(const SlurmArgs& args);
 int CommandEnvelope(const EnvelopeArgs& args);
 int CommandQuery(const QueryArgs& args);
 
