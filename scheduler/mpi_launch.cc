@@ -27,6 +27,13 @@ MpiLaunch DetectMpiLaunch() {
     l.launcher = std::getenv("PMIX_RANK") ? "srun (PMIx)" : "PMI";
     l.rank = EnvInt(std::getenv("PMIX_RANK") ? "PMIX_RANK" : "PMI_RANK", 0);
     l.ranks = EnvInt("PMI_SIZE", EnvInt("SLURM_STEP_NUM_TASKS", EnvInt("SLURM_NTASKS", 1)));
+  } else if (EnvInt("SLURM_STEP_NUM_TASKS", 1) > 1 && std::getenv("SLURM_PROCID")) {
+    // srun -n N without an MPI plugin: N copies that know of each other
+    // only through Slurm's variables (CommandSweep refuses them).
+    l.launcher = "srun without --mpi";
+    l.rank = EnvInt("SLURM_PROCID", 0);
+    l.ranks = EnvInt("SLURM_STEP_NUM_TASKS", 1);
+    l.without_pmi = true;
   }
   if (l.ranks < 1) l.ranks = 1;
   return l;

@@ -20,11 +20,15 @@ namespace openkrash {
 // How this process was started, from what the launcher put in the
 // environment (no MPI call): Open MPI's mpirun/mpiexec (OMPI_COMM_WORLD_SIZE,
 // OMPI_COMM_WORLD_RANK), or srun/another PMI launcher (PMIX_RANK or
-// PMI_RANK, with SLURM_STEP_NUM_TASKS or PMI_SIZE for the size).
+// PMI_RANK, with SLURM_STEP_NUM_TASKS or PMI_SIZE for the size); also srun
+// without an MPI plugin (SLURM_PROCID, SLURM_STEP_NUM_TASKS > 1).
 struct MpiLaunch {
   int ranks = 1;  // 1: not under a launcher, or a job of one process
   int rank = 0;
   std::string launcher;  // "mpirun", "srun (PMIx)", ...; "" without
+  // srun started several tasks with no MPI plugin (no PMI to find the
+  // others): they cannot form an MPI job.
+  bool without_pmi = false;
 };
 MpiLaunch DetectMpiLaunch();
 

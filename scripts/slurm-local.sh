@@ -8,7 +8,9 @@
 #   1. writes the scripts of a 120-case sweep with `openkrash slurm --array 4`,
 #      submits the array and the merge job after it (submit.sh), waits;
 #   2. runs the same sweep as one MPI job of 2 ranks under srun --mpi=pmix;
-#   3. checks that both give what one process gives: every case file byte
+#   3. in a 2-task job, runs a sweep directly (one process) and with srun
+#      -n 2 but no MPI plugin (refused, exit 2);
+#   4. checks that 1 and 2 give what one process gives: every case file byte
 #      for byte, every dataset and attribute of results.h5, the envelope CSV.
 # Stops the daemons it started (by pid) on exit. Run as root.
 #   bash scripts/slurm-local.sh [WORK_DIR]
@@ -127,7 +129,6 @@ log "one process: $(tail -1 "$WORK/one.log")"
 log "openkrash slurm: $(head -1 "$WORK/slurm.txt")"
 log "$(bash "$WORK/array/slurm/submit.sh")"
 wait_for_jobs 300
-sacct_state() { sacct -n -X -o JobID,JobName%30,State,ExitCode 2>/dev/null || true; }
 log "merge: $(cat "$WORK"/array/slurm/logs/merge-*.out | head -1)"
 
 # --- 2. one MPI job under srun ------------------------------------------------------------
@@ -136,7 +137,19 @@ sbatch --parsable -n 2 -c 1 -p local -t 0:10:00 -o "$WORK/mpi-%j.out" \
 wait_for_jobs 300
 log "MPI job under srun: $(grep -h -E 'MPI ranks on|cases:' "$WORK"/mpi-*.out | tr '\n' ' ')"
 
-# --- 3. the same as one process ----------------------------------------------------------
+# --- 3. in a 2-task allocation: a sweep started directly is one process; ----------------------
+# srun -n 2 without an MPI plugin is refused (2 copies could not share it).
+SMALL="$WORK/small.json"
+sed 's/"steps": 40/"steps": 2/' "$SWEEP" >"$SMALL"
+sbatch --parsable -n 2 -c 1 -p local -t 0:10:00 -o "$WORK/plain-%j.out" \
+  --wrap "$BIN sweep $SMALL -o $WORK/plain -j 1 --no-progress; echo plain-exit=\$?; \
+          srun -n 2 $BIN sweep $SMALL -o $WORK/nompi -j 1 --no-progress; echo nompi-exit=\$?" >/dev/null
+wait_for_jobs 300
+grep -q "plain-exit=0" "$WORK"/plain-*.out || { log "a plain sweep in a 2-task job failed:"; cat "$WORK"/plain-*.out; exit 1; }
+grep -q "nompi-exit=2" "$WORK"/plain-*.out || { log "srun without --mpi was not refused:"; cat "$WORK"/plain-*.out; exit 1; }
+log "in a 2-task job: a plain sweep ran as one process; srun without --mpi was refused: $(grep -m1 'without an MPI plugin' "$WORK"/plain-*.out | cut -c1-80)..."
+
+# --- 4. the same as one process ----------------------------------------------------------
 PYTHONPATH="$ROOT/tests/python" OPENKRASH_BINARY="$BIN" /usr/bin/python3 - "$WORK" <<'PY'
 import sys
 import sweep_compare as sc
@@ -163,5 +176,4 @@ for name in ("array", "mpi"):
               f"{sc.numeric_datasets(d)} numeric results.h5 columns, the envelope CSV)")
 sys.exit(1 if bad else 0)
 PY
-log "accounting: $(sacct_state | tr -s ' ' | tr '\n' ';')"
 log "done (work in $WORK)"

@@ -173,8 +173,8 @@ int RunRoot(Session& session, mpi::Channel& channel, const SweepArgs& args, cons
     }
     root.Finish(&report);
     report.cancelled = root.cancelled();
-    spdlog::info("sweep: rank 0 dispatched {} case(s) in {} message(s) from the ranks, {:.1f} us of its time per "
-                 "case",
+    spdlog::info("sweep: rank 0 dispatched {} case(s), {} message(s) from the ranks; its message loop took {:.1f} us "
+                 "of CPU per case",
                  root.results(), root.messages(),
                  root.results() ? 1e6 * root.dispatch_seconds() / static_cast<double>(root.results()) : 0.0);
     progress.Finish();
@@ -200,7 +200,14 @@ int RunRoot(Session& session, mpi::Channel& channel, const SweepArgs& args, cons
 }  // namespace
 
 int CommandSweepMpi(const SweepArgs& args, const MpiLaunch& launch) {
-  (void)launch;
+  if (launch.without_pmi) {
+    if (launch.rank == 0)
+      std::fprintf(stderr,
+                   "%s: srun started %d tasks without an MPI plugin, so they cannot share the sweep: use "
+                   "`srun --mpi=pmix` (docs/cluster.md), or one task per shard (--shard K/N)\n",
+                   args.sweep.c_str(), launch.ranks);
+    return kExitBadInput;
+  }
   Session session;
   // Under mpirun a rank's stdout is a pty that ends up in a log file: no
   // colour codes. The other ranks' lines (result writer errors) say whose.

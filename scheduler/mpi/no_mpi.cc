@@ -14,7 +14,7 @@ std::string MpiLibraryVersion() { return ""; }
 int CommandSweepMpi(const SweepArgs& args, const MpiLaunch& launch) {
   if (launch.rank == 0)
     std::fprintf(stderr,
-                 "%s: started as %d MPI ranks (%s), but this openkrash was built without MPI: install "
+                 "%s: started as %d tasks (%s), but this openkrash was built without MPI: install "
                  "libopenmpi-dev and build again, or run one process per shard (--shard K/N)\n",
                  args.sweep.c_str(), launch.ranks, launch.launcher.c_str());
   return kExitBadInput;

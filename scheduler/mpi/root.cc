@@ -1,5 +1,7 @@
 #include "scheduler/mpi/root.h"
 
+#include <time.h>
+
 #include <chrono>
 #include <stdexcept>
 #include <utility>
@@ -9,7 +11,6 @@
 namespace openkrash::mpi {
 
 using nlohmann::json;
-using Clock = std::chrono::steady_clock;
 
 Root::Root(Channel& channel, const SweepPlan& plan, RankPool& local, std::vector<RankInfo> ranks,
            std::function<void(const CaseResult&)> observe, const std::atomic<bool>* signal, std::atomic<bool>* stop)
@@ -32,7 +33,22 @@ bool Root::Idle() const {
   return true;
 }
 
+namespace {
+// CPU seconds of the calling thread: rank 0's main thread, preempted or not.
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
+
 void Root::Pump(const std::function<bool()>& until) {
+  const double cpu0 = ThreadCpuSeconds();
+  struct Count {
+    double cpu0;
+    double* total;
+    ~Count() { *total += ThreadCpuSeconds() - cpu0; }
+  } count{cpu0, &dispatch_seconds_};
   Backoff backoff;
   while (!until()) {
     if (Round()) {
@@ -46,7 +62,6 @@ void Root::Pump(const std::function<bool()>& until) {
 }
 
 bool Root::Round() {
-  const auto t0 = Clock::now();
   bool busy = false;
   if (!stopping_ && signal_ && signal_->load()) Stop("interrupted");
   while (std::optional<Message> m = channel_.Poll(kTagUp)) {
@@ -79,7 +94,6 @@ bool Root::Round() {
     }
   }
   channel_.Progress();
-  if (busy) dispatch_seconds_ += std::chrono::duration<double>(Clock::now() - t0).count();
   return busy;
 }
 

@@ -57,8 +57,9 @@ class Root : public CaseSubmitter {
   // The exit status, to every rank (they return it too).
   void SendExit(int status);
 
-  // Rank 0's main thread: seconds spent handling messages and handing out
-  // cases, and how many cases came back (the dispatcher's cost per case).
+  // Rank 0's main thread: CPU seconds of its message loop (polls while
+  // idle included), and how many cases came back: the dispatcher's cost
+  // per case.
   double dispatch_seconds() const { return dispatch_seconds_; }
   uint64_t results() const { return results_; }
   uint64_t messages() const { return messages_; }

@@ -8,10 +8,12 @@
 #include <cstring>
 #include <future>
 #include <limits>
+#include <optional>
 #include <thread>
 
 #include "scheduler/case_dispatch.h"
 #include "scheduler/dir_lock.h"
+#include "scheduler/mpi_sweep.h"
 #include "scheduler/rank_pool.h"
 #include "scheduler/search_order.h"
 #include "sweep_test_util.h"
@@ -202,6 +204,69 @@ TEST_CASE("a shard that finds a whole sweep (or an MPI job) in the directory is 
                     Catch::Contains("another openkrash sweep is running in this directory") &&
                         Catch::Contains("MPI rank 0 of 64"));
   CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(1));
+}
+
+}  // namespace
+}  // namespace openkrash
+
+namespace openkrash {
+namespace {
+
+// Sets environment variables for one scope, restoring them after.
+class Env {
+ public:
+  Env(std::initializer_list<std::pair<const char*, const char*>> vars) {
+    for (const char* name : {"OMPI_COMM_WORLD_SIZE", "OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK", "PMI_SIZE",
+                             "SLURM_STEP_NUM_TASKS", "SLURM_NTASKS", "SLURM_PROCID"}) {
+      const char* v = std::getenv(name);
+      saved_.emplace_back(name, v ? std::optional<std::string>(v) : std::nullopt);
+      ::unsetenv(name);
+    }
+    for (const auto& [name, value] : vars) ::setenv(name, value, 1);
+  }
+  ~Env() {
+    for (const auto& [name, value] : saved_) {
+      if (value) ::setenv(name.c_str(), value->c_str(), 1);
+      else ::unsetenv(name.c_str());
+    }
+  }
+
+ private:
+  std::vector<std::pair<std::string, std::optional<std::string>>> saved_;
+};
+
+TEST_CASE("the launcher is read from the environment: mpirun, srun with PMIx, srun without an MPI plugin, none",
+          "[cluster]") {
+  {
+    Env e({});
+    CHECK(DetectMpiLaunch().ranks == 1);
+    CHECK(DetectMpiLaunch().launcher.empty());
+  }
+  {
+    Env e({{"OMPI_COMM_WORLD_SIZE", "4"}, {"OMPI_COMM_WORLD_RANK", "3"}});
+    const MpiLaunch l = DetectMpiLaunch();
+    CHECK(l.ranks == 4);
+    CHECK(l.rank == 3);
+    CHECK(l.launcher == "mpirun");
+  }
+  {
+    Env e({{"PMIX_RANK", "1"}, {"SLURM_STEP_NUM_TASKS", "8"}, {"SLURM_PROCID", "1"}});
+    const MpiLaunch l = DetectMpiLaunch();
+    CHECK(l.ranks == 8);
+    CHECK(l.rank == 1);
+    CHECK(!l.without_pmi);
+  }
+  {
+    Env e({{"SLURM_STEP_NUM_TASKS", "2"}, {"SLURM_PROCID", "0"}});
+    const MpiLaunch l = DetectMpiLaunch();
+    CHECK(l.ranks == 2);
+    CHECK(l.without_pmi);
+  }
+  {
+    // A batch script run directly (not through srun): one process.
+    Env e({{"SLURM_NTASKS", "2"}});
+    CHECK(DetectMpiLaunch().ranks == 1);
+  }
 }
 
 }  // namespace
