@@ -139,11 +139,24 @@ int RunRoot(Session& session, mpi::Channel& channel, const SweepArgs& args, cons
                 "): every rank must see the same files (a shared file system, the same working directory)";
   }
   if (error || !problem.empty()) {
-    for (int k = 1; k < channel.size(); ++k) channel.Send(k, mpi::kTagDown, {{"exit", kExitBadInput}});
+    // Bad input is exit 2 on every rank, as without MPI; anything else
+    // (an unwritable DIR) is 1, reported here like main() reports it.
+    int status = kExitBadInput;
+    std::string message = problem;
+    if (error) {
+      try {
+        std::rethrow_exception(error);
+      } catch (const InputError&) {
+      } catch (const std::exception& e) {
+        status = 1;
+        message = std::string("openkrash: error: ") + e.what();
+      }
+    }
+    for (int k = 1; k < channel.size(); ++k) channel.Send(k, mpi::kTagDown, {{"exit", status}});
     channel.Flush();
-    if (error) std::rethrow_exception(error);
-    std::fprintf(stderr, "%s: %s\n", args.sweep.c_str(), problem.c_str());
-    return kExitBadInput;
+    if (error && status == kExitBadInput) std::rethrow_exception(error);  // printed by main()
+    std::fprintf(stderr, "%s\n", problem.empty() ? message.c_str() : (args.sweep + ": " + problem).c_str());
+    return status;
   }
   const SweepPlan& plan = prep->plan;
   const std::string& dir = opt.dir;
