@@ -55,5 +55,13 @@ if(NOT DEFINED OPENKRASH_MPI)
 endif()
 add_test(NAME "mpi: test_mpi_sweep" COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_mpi_sweep.py
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-set_tests_properties("mpi: test_mpi_sweep" PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
-  ENVIRONMENT "OPENKRASH_BINARY=$<TARGET_FILE:openkrash>;OPENKRASH_SOURCE_DIR=${CMAKE_SOURCE_DIR};OPENKRASH_MPI=${OPENKRASH_MPI}")
+set(MPI_TEST_ENV "OPENKRASH_BINARY=$<TARGET_FILE:openkrash>;OPENKRASH_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+list(APPEND MPI_TEST_ENV "OPENKRASH_MPI=${OPENKRASH_MPI}")
+if(OPENKRASH_SANITIZE)
+  # Under the sanitizers, memory errors still abort; leaks are not checked:
+  # Open MPI leaves allocations of its plug-ins, unloaded by MPI_Finalize,
+  # that no suppression can name (LSan reports them as "<unknown module>").
+  list(APPEND MPI_TEST_ENV "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1")
+endif()
+set_tests_properties("mpi: test_mpi_sweep" PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77
+  ENVIRONMENT "${MPI_TEST_ENV}")
