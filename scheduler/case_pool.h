@@ -49,7 +49,7 @@ using CaseCallback = std::function<void(const CaseResult&)>;
 // What the bisection search needs of a pool (RunBisectionSweep): submit a
 // case with a callback for its result, wait for all, and whether the sweep
 // was cancelled. A CasePool is one; under MPI, rank 0's dispatcher another
-// (scheduler/mpi/mpi_root.h), which runs the cases on every rank.
+// (scheduler/mpi/root.h), which runs the cases on every rank.
 class CaseSubmitter {
  public:
   virtual ~CaseSubmitter() = default;
