@@ -25,6 +25,10 @@ struct SweepArgs {
   int jobs = 0;
   bool force = false, retry_failed = false, no_progress = false, verify = false;
 };
+struct SlurmArgs {
+  std::string sweep, output, partition, time, account, mem;
+  int array = 0, cpus = 0, nodes = 2;
+};
 struct EnvelopeArgs {
   std::string dir;
   bool verify = false;  // read every dataset against its checksum
@@ -41,9 +45,17 @@ inline constexpr int kExitDiverged = 3;
 // for a text that is not a size.
 std::optional<double> ParseSizeOption(const std::string& option, const std::string& text);
 
+struct SweepOptions;
+struct SweepReport;
+// The sweep options of the command line (throws InputError on a bad
+// --shard or size), and the report's closing lines; returns its exit status.
+SweepOptions SweepOptionsFrom(const SweepArgs& args);
+int PrintSweepReport(const SweepArgs& args, const SweepReport& report);
+
 int CommandRun(const RunArgs& args);
 int CommandCheck(const CheckArgs& args);
 int CommandSweep(const SweepArgs& args);
+int CommandSlurm(const SlurmArgs& args);
 int CommandEnvelope(const EnvelopeArgs& args);
 int CommandQuery(const QueryArgs& args);
 
