@@ -259,17 +259,24 @@ herr_t CollectLink(hid_t /*group*/, const char* name, const H5L_info_t* info, vo
   return 0;
 }
 
+// Opens the group at where.path into *group and returns its links in name order.
+std::vector<LinkRow> ListLinks(hid_t file, const Where& where, Handle* group) {
+  *group = Handle(CheckId(H5Gopen2(file, where.path.c_str(), H5P_DEFAULT), where, "cannot open group"));
+  std::vector<LinkRow> links;
+  hsize_t index = 0;
+  Check(H5Literate(group->get(), H5_INDEX_NAME, H5_ITER_INC, &index, CollectLink, &links), where,
+        "cannot list group");
+  return links;
+}
+
 }  // namespace
 
 std::vector<Entry> File::List(const std::string& path) const {
   FileState& s = state();
   const std::string p = NormalizePath(path);
   const Where where{s.path, p};
-  Handle group(CheckId(H5Gopen2(s.file.get(), p.c_str(), H5P_DEFAULT), where, "cannot open group"));
-  std::vector<LinkRow> links;
-  hsize_t index = 0;
-  Check(H5Literate(group.get(), H5_INDEX_NAME, H5_ITER_INC, &index, CollectLink, &links), where,
-        "cannot list group");
+  Handle group;
+  const std::vector<LinkRow> links = ListLinks(s.file.get(), where, &group);
   std::vector<Entry> out;
   out.reserve(links.size());
   for (const LinkRow& link : links) {
@@ -299,11 +306,8 @@ std::vector<DatasetInfo> File::ListDatasets(const std::string& path) const {
   FileState& s = state();
   const std::string p = NormalizePath(path);
   const Where where{s.path, p};
-  Handle group(CheckId(H5Gopen2(s.file.get(), p.c_str(), H5P_DEFAULT), where, "cannot open group"));
-  std::vector<LinkRow> links;
-  hsize_t index = 0;
-  Check(H5Literate(group.get(), H5_INDEX_NAME, H5_ITER_INC, &index, CollectLink, &links), where,
-        "cannot list group");
+  Handle group;
+  const std::vector<LinkRow> links = ListLinks(s.file.get(), where, &group);
   std::vector<DatasetInfo> out;
   for (const LinkRow& link : links) {
     if (link.type != H5L_TYPE_HARD && link.type != H5L_TYPE_SOFT) continue;

@@ -12,7 +12,6 @@ file and leave no output file. Plain script: prints "N passed, M failed",
 exits 1 on any failure.
 """
 import json
-import os
 import pathlib
 import subprocess
 import sys
@@ -21,22 +20,14 @@ import tempfile
 import h5py
 import numpy as np
 
-ROOT = pathlib.Path(os.environ.get("OPENKRASH_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
-BINARY = os.environ.get("OPENKRASH_BINARY", str(ROOT / "build" / "openkrash"))
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from tally import BINARY, ROOT, Tally  # noqa: E402
+
 sys.path.insert(0, str(ROOT / "scripts"))
 from jsonc import strip_comments  # noqa: E402
 
-passed = 0
-failed = 0
-
-
-def check(ok, what):
-    global passed, failed
-    if ok:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL:", what)
+TALLY = Tally()
+check = TALLY.check
 
 
 def run(*args):
@@ -221,8 +212,7 @@ def main():
         check(r.returncode == 2 and "has no saved states" in r.stderr,
               f"a file without states is refused: {r.stderr.strip()[:300]}")
 
-    print(f"{passed} passed, {failed} failed")
-    return 1 if failed else 0
+    return TALLY.finish()
 
 
 if __name__ == "__main__":
