@@ -241,20 +241,27 @@ ModelSpec GearAeroFrame(const std::string& integrator) {
   return s;
 }
 
+// Steps `sim` as RunSimulation does (step, energy check at output steps)
+// `steps` times; REQUIREs that every step succeeded and returns the number
+// of allocations made meanwhile.
+long StepsWithoutAllocating(const Model& model, Simulation* sim, int steps) {
+  bool ok = true;
+  const long n = CountAllocations([&] {
+    for (int k = 1; k <= steps && ok; ++k) {
+      ok = sim->Step();
+      if (ok && k % model.output_every == 0) ok = sim->CheckEnergy();
+    }
+  });
+  REQUIRE(ok);
+  return n;
+}
+
 TEST_CASE("Simulation::Step() never allocates with an oleo strut, a tire and aerodynamics", "[alloc][gear][aero]") {
   for (const char* integrator : {"krash", "verlet"}) {
     INFO("integrator " << integrator);
     const Model model = Compile(GearAeroFrame(integrator));
     Simulation sim(model);
-    bool ok = true;
-    const long n = CountAllocations([&] {
-      for (int k = 1; k <= 400 && ok; ++k) {
-        ok = sim.Step();
-        if (ok && k % model.output_every == 0) ok = sim.CheckEnergy();
-      }
-    });
-    REQUIRE(ok);
-    CHECK(n == 0);
+    CHECK(StepsWithoutAllocating(model, &sim, 400) == 0);
     // The strut stroked with its tire, and the aerodynamic loads did work.
     const SpringState& g = sim.state().h.springs[2];
     CHECK(g.gear.max_stroke > 0);
@@ -278,16 +285,7 @@ TEST_CASE("Simulation::Step() never allocates, with either integrator", "[alloc]
     const Model model = Compile(SmallFrame(integrator));
     REQUIRE(model.dt < model.dt_stable);
     Simulation sim(model);
-    bool ok = true;
-    const long n = CountAllocations([&] {
-      // As RunSimulation does: step, check energy at output steps.
-      for (int k = 1; k <= 400 && ok; ++k) {
-        ok = sim.Step();
-        if (ok && k % model.output_every == 0) ok = sim.CheckEnergy();
-      }
-    });
-    REQUIRE(ok);
-    CHECK(n == 0);
+    CHECK(StepsWithoutAllocating(model, &sim, 400) == 0);
     // The contact paths really ran: both springs crushed and slid.
     for (int k = 0; k < model.nspring; ++k) {
       const SpringState& sp = sim.state().h.springs[k];

@@ -13,12 +13,12 @@ class Tally:
         self.passed = 0
         self.failed = 0
 
-    def check(self, ok, what):
+    def check(self, ok, what, detail=""):
         if ok:
             self.passed += 1
         else:
             self.failed += 1
-            print("FAIL:", what)
+            print(f"FAIL: {what}" + (f"\n      {detail}" if detail else ""))
 
     def finish(self):
         """Prints the counts; returns the exit status (1 on any failure)."""

@@ -27,8 +27,8 @@ import tempfile
 
 import jsonschema
 
-ROOT = pathlib.Path(os.environ.get("OPENKRASH_SOURCE_DIR",
-                                   pathlib.Path(__file__).resolve().parents[2]))
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from tally import ROOT, Tally  # noqa: E402
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "scripts"))
 from jsonc import strip_comments  # noqa: E402
@@ -38,19 +38,6 @@ FORMATS = [
     ("schemas/model.schema.json", "openkrash.model/1", "docs/model-format.md"),
     ("schemas/sweep.schema.json", "openkrash.sweep/1", "docs/sweep-format.md"),
 ]
-
-
-class Tally:
-    def __init__(self):
-        self.passed = 0
-        self.failed = 0
-
-    def check(self, ok, what, detail=""):
-        if ok:
-            self.passed += 1
-        else:
-            self.failed += 1
-            print(f"FAIL: {what}" + (f"\n      {detail}" if detail else ""))
 
 
 def schema_words(node, keys, words):
@@ -169,8 +156,7 @@ def main():
                         line.strip()[:200])
     t.check(True, "the specification scan ran")
 
-    print(f"{t.passed} passed, {t.failed} failed")
-    return 1 if t.failed else 0
+    return t.finish()
 
 
 if __name__ == "__main__":

@@ -23,8 +23,8 @@ import tempfile
 
 import jsonschema
 
-ROOT = pathlib.Path(os.environ.get("OPENKRASH_SOURCE_DIR",
-                                   pathlib.Path(__file__).resolve().parents[2]))
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from tally import ROOT, Tally  # noqa: E402
 SCHEMA_PATH = ROOT / "schemas" / "model.schema.json"
 CASES_DIR = ROOT / "cases"
 MODEL_SCHEMA = "openkrash.model/1"
@@ -240,19 +240,6 @@ BAD = [
 ]
 
 
-class Tally:
-    def __init__(self):
-        self.passed = 0
-        self.failed = 0
-
-    def check(self, ok, what, detail=""):
-        if ok:
-            self.passed += 1
-        else:
-            self.failed += 1
-            print(f"FAIL: {what}" + (f"\n      {detail}" if detail else ""))
-
-
 def schema_errors(validator, doc):
     return sorted(validator.iter_errors(doc), key=lambda e: list(e.absolute_path))
 
@@ -325,8 +312,7 @@ def main():
                     f"openkrash check names {pointer}: {name}",
                     f"expected a line starting {prefix!r}, got: {out.strip()[:400]}")
 
-    print(f"{t.passed} passed, {t.failed} failed")
-    return 1 if t.failed else 0
+    return t.finish()
 
 
 if __name__ == "__main__":

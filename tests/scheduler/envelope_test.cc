@@ -9,6 +9,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "generated_doc_block.h"
+
 #include "scheduler/bisection.h"
 
 namespace openkrash {
@@ -217,24 +219,10 @@ TEST_CASE("bisection stops after two runs when the range does not bracket the li
 }
 
 TEST_CASE("docs/results-format.md lists exactly the envelope flags the aggregation writes", "[envelope][docs]") {
-  const std::string path = std::string(OPENKRASH_SOURCE_DIR) + "/docs/results-format.md";
-  std::ifstream in(path);
-  REQUIRE(in);
-  std::string doc(std::istreambuf_iterator<char>(in), {});
-  const std::string begin = "<!-- BEGIN GENERATED: envelope flags (tests/scheduler/envelope_test.cc) -->\n";
-  const std::string end = "<!-- END GENERATED: envelope flags -->";
-  const size_t a = doc.find(begin), b = doc.find(end);
-  REQUIRE(a != std::string::npos);
-  REQUIRE(b != std::string::npos);
-  const std::string have = doc.substr(a + begin.size(), b - a - begin.size());
-  const std::string want = "\n" + EnvelopeFlagsMarkdown() + "\n";
-  if (have != want && std::getenv("OPENKRASH_UPDATE_DOCS")) {
-    doc.replace(a + begin.size(), b - a - begin.size(), want);
-    std::ofstream(path) << doc;
-    return;
-  }
-  INFO("run OPENKRASH_UPDATE_DOCS=1 build/tests/scheduler_tests \"docs/results-format.md*\" to regenerate");
-  CHECK(have == want);
+  const std::string want = CheckGeneratedDocBlock(
+      std::string(OPENKRASH_SOURCE_DIR) + "/docs/results-format.md",
+      "<!-- BEGIN GENERATED: envelope flags (tests/scheduler/envelope_test.cc) -->\n",
+      "<!-- END GENERATED: envelope flags -->", EnvelopeFlagsMarkdown());
   for (const char* flag : {"ok", "above_range", "below_range", "non_monotone", "incomplete", "unknown", "no_data"})
     CHECK(want.find(std::string("`") + flag + "`") != std::string::npos);
 }
