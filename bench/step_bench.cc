@@ -478,12 +478,14 @@ void BM_MixedSplit(benchmark::State& state) {
   const Model& model = Mixed();
   Model linear_only = model;
   linear_only.beam_nonlinear_ids.clear();
+  linear_only.beam_nl_blocks.clear();
   Model nonlinear_only = model;
   nonlinear_only.beam_blocks.clear();
   // No beams, no springs: an evaluation is then the rotations, the
   // prescribed loads and Newton-Euler.
   Model bodies_only = nonlinear_only;
   bodies_only.beam_nonlinear_ids.clear();
+  bodies_only.beam_nl_blocks.clear();
   bodies_only.nspring = 0;
   auto sim = std::make_unique<Simulation>(model);
   const int64_t n_end = std::llround(model.t_end / model.dt);

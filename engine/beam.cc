@@ -13,34 +13,20 @@
 namespace openkrash {
 namespace {
 
-// The bending block [a b; b c] on (θi, θj) with released (pinned) ends
-// condensed out: a pinned end carries no moment, so its row and column
-// vanish and the other end sees a - b²/c (or c - b²/a). A block without
-// stiffness at the released end (c = 0, so b = 0: the block is positive
-// semi-definite) has nothing to condense.
-inline std::array<double, 3> CondensedBlock(const std::array<double, 3>& k,
-                                            const std::array<EndFixity, 2>& ends) {
-  const bool pi = ends[0] == EndFixity::kPinned;
-  const bool pj = ends[1] == EndFixity::kPinned;
-  if (pi && pj) return {0, 0, 0};
-  if (pj) return {k[2] > 0 ? k[0] - k[1] * k[1] / k[2] : k[0], 0, 0};
-  if (pi) return {0, 0, k[0] > 0 ? k[2] - k[1] * k[1] / k[0] : k[2]};
-  return k;
-}
-
-// Condensed block for the beam's end fixity combined with active hinges.
-inline std::array<double, 3> TangentBlock(const std::array<double, 3>& k,
-                                          const std::array<EndFixity, 2>& ends, bool hinge_i,
+// The condensed bending block k (CondenseBendingBlock for the beam's end
+// fixity) with the ends that hold an active hinge released too. Releasing
+// an end twice changes nothing, so this equals condensing the fixed-fixed
+// block for the end fixity and the hinges at once, bit for bit.
+inline std::array<double, 3> TangentBlock(const std::array<double, 3>& k, bool hinge_i,
                                           bool hinge_j) {
-  std::array<EndFixity, 2> e = ends;
-  if (hinge_i) e[0] = EndFixity::kPinned;
-  if (hinge_j) e[1] = EndFixity::kPinned;
-  return CondensedBlock(k, e);
+  if (!hinge_i && !hinge_j) return k;
+  return CondenseBendingBlock(k, {hinge_i ? EndFixity::kPinned : EndFixity::kFixed,
+                                  hinge_j ? EndFixity::kPinned : EndFixity::kFixed});
 }
 
 // The Figure-6 update of every direction with a curve, the coupled-block
 // governors and the plastic hinges (see beam.h).
-void NonlinearUpdate(const Model& m, int b, const BeamVec& q0, const BeamNonlinearState& s0,
+void NonlinearUpdate(const Model& m, int b, const BeamConstants& bc, const BeamVec& q0, const BeamNonlinearState& s0,
                      BeamNonlinearState& s1, const BeamVec& q,
                      const BeamVec& dq, double L, BeamVec& g, std::array<double, 2>& kr_block,
                      std::array<double, 3>& ky_out, std::array<double, 3>& kz_out,
@@ -66,7 +52,7 @@ void NonlinearUpdate(const Model& m, int b, const BeamVec& q0, const BeamNonline
   }
 
   // Axial and torsion follow their curves exactly.
-  const double ka = m.beam_ka[b], kt = m.beam_kt[b];
+  const double ka = bc.ka, kt = bc.kt;
   if (curve[0] >= 0) g[0] = s1.hyst[0].f;
   else g[0] += ka * dq[0];
   if (curve[3] >= 0) {
@@ -95,17 +81,16 @@ void NonlinearUpdate(const Model& m, int b, const BeamVec& q0, const BeamNonline
     kr_block[blk] = kr;
     if (s1.governor[blk] >= 0) kr_out[lat] = kr_out[rot] = kr;
 
-    const auto& kfull = blk == 0 ? m.beam_kby[b] : m.beam_kbz[b];
+    const auto& kfix = blk == 0 ? bc.ky : bc.kz;  // condensed for the end fixity
     const double dqi = dq[qi], dqj = dq[qj];
     bool hi = s1.hinge[0][blk], hj = s1.hinge[1][blk];
     // A hinge unloads (fixes again) when the fixed-coded increment at its
     // end would reduce the moment it holds.
     if (hi || hj) {
-      const auto kf = TangentBlock(kfull, m.beam_ends[b], false, false);
-      if (hi && (kf[0] * dqi + kf[1] * dqj) * g[qi] < 0) hi = false;
-      if (hj && (kf[1] * dqi + kf[2] * dqj) * g[qj] < 0) hj = false;
+      if (hi && (kfix[0] * dqi + kfix[1] * dqj) * g[qi] < 0) hi = false;
+      if (hj && (kfix[1] * dqi + kfix[2] * dqj) * g[qj] < 0) hj = false;
     }
-    const auto kb = TangentBlock(kfull, m.beam_ends[b], hi, hj);
+    const auto kb = TangentBlock(kfix, hi, hj);
     g[qi] += kr * (kb[0] * dqi + kb[1] * dqj);
     g[qj] += kr * (kb[1] * dqi + kb[2] * dqj);
     // Hinge formation: the moment reached the hinge moment.
@@ -120,7 +105,7 @@ void NonlinearUpdate(const Model& m, int b, const BeamVec& q0, const BeamNonline
     }
     s1.hinge[0][blk] = hi;
     s1.hinge[1][blk] = hj;
-    (blk == 0 ? ky_out : kz_out) = TangentBlock(kfull, m.beam_ends[b], hi, hj);
+    (blk == 0 ? ky_out : kz_out) = TangentBlock(kfix, hi, hj);
   }
 }
 
@@ -170,7 +155,6 @@ using beam_lanes::GatherEnds;
 using beam_lanes::Get;
 using beam_lanes::LaneIO;
 using beam_lanes::PointEnds;
-using enum beam_lanes::BlockField;
 
 // One nonlinear beam (KR hysteresis, hinges, rupture): scalar.
 void NonlinearBeam(const Model& m, int b, const BodyStates& y, const Histories& base,
@@ -186,17 +170,16 @@ void NonlinearBeam(const Model& m, int b, const BodyStates& y, const Histories& 
     ws.beam_g_total[b] = BeamVec{};  // carries nothing; peaks stay
     return;
   }
+  const BeamConstants bc = GetBeamConstants(m, b);
   bk::PoseInput<double> in;
   EndPointers<1> ends;
   PointEnds(m, y, ws, 0, b, ends);
   GatherEnds(LaneIO<double>{}, ends, in);
-  in.r_iB = {m.beam_r_i[b].x(), m.beam_r_i[b].y(), m.beam_r_i[b].z()};
-  in.r_jB = {m.beam_r_j[b].x(), m.beam_r_j[b].y(), m.beam_r_j[b].z()};
-  const Quat& qi0 = m.beam_q_iE0[b];
-  const Quat& qj0 = m.beam_q_jE0[b];
-  in.q_iE0 = {qi0.w(), qi0.x(), qi0.y(), qi0.z()};
-  in.q_jE0 = {qj0.w(), qj0.x(), qj0.y(), qj0.z()};
-  in.L0 = m.beam_L0[b];
+  in.r_iB = {bc.r_i.x(), bc.r_i.y(), bc.r_i.z()};
+  in.r_jB = {bc.r_j.x(), bc.r_j.y(), bc.r_j.z()};
+  in.q_iE0 = {bc.q_iE0.w(), bc.q_iE0.x(), bc.q_iE0.y(), bc.q_iE0.z()};
+  in.q_jE0 = {bc.q_jE0.w(), bc.q_jE0.x(), bc.q_jE0.y(), bc.q_jE0.z()};
+  in.L0 = bc.L0;
   bk::Pose<double> p;
   bk::BeamPoseT(in, p);
   BeamVec q, qd, dq;
@@ -205,7 +188,7 @@ void NonlinearBeam(const Model& m, int b, const BodyStates& y, const Histories& 
   BeamVec g = s0.g;
   std::array<double, 2> kr_block{1.0, 1.0};
   std::array<double, 3> ky, kz;
-  NonlinearUpdate(m, b, s0.q, n0, n1, q, dq, L, g, kr_block, ky, kz, ws);
+  NonlinearUpdate(m, b, bc, s0.q, n0, n1, q, dq, L, g, kr_block, ky, kz, ws);
   // Rupture: deflection limits and load interaction curves.
   if (CheckRupture(m, b, q, g, L, s1)) {
     s1.ruptured_at = ws.time;
@@ -221,10 +204,10 @@ void NonlinearBeam(const Model& m, int b, const BodyStates& y, const Histories& 
   // torsion use the tangent KR of their own direction. The linear kernel
   // then does the rest with the tangent blocks and these coefficients.
   bk::LinearInput<double> li;
-  li.ka = m.beam_ka[b];
-  li.kt = m.beam_kt[b];
+  li.ka = bc.ka;
+  li.kt = bc.kt;
   for (int k = 0; k < 3; ++k) li.ky[k] = ky[k], li.kz[k] = kz[k];
-  const auto& cd = m.beam_cdamp[b];
+  const auto& cd = bc.cd;
   const bool dkr = m.beam_damp_kr[b];
   const auto& krd = ws.beam_kr[b];
   li.cd[0] = cd[0] * (dkr ? std::max(0.0, krd[0]) : 1.0);
@@ -278,11 +261,12 @@ std::array<double, 6> BeamDeflections(const BeamVec& q, double L) {
 void BeamStiffnessMatrix(const Model& m, int b, double* K) {
   for (int i = 0; i < 49; ++i) K[i] = 0;
   auto at = [&](int r, int c) -> double& { return K[r * 7 + c]; };
-  at(0, 0) = m.beam_ka[b];
-  const double kt = m.beam_kt[b];
+  const BeamConstants bc = GetBeamConstants(m, b);
+  at(0, 0) = bc.ka;
+  const double kt = bc.kt;
   at(1, 1) = kt, at(1, 4) = -kt, at(4, 1) = -kt, at(4, 4) = kt;
-  const auto ky = CondensedBlock(m.beam_kby[b], m.beam_ends[b]);
-  const auto kz = CondensedBlock(m.beam_kbz[b], m.beam_ends[b]);
+  const auto& ky = bc.ky;
+  const auto& kz = bc.kz;
   at(2, 2) = ky[0], at(2, 5) = ky[1], at(5, 2) = ky[1], at(5, 5) = ky[2];
   at(3, 3) = kz[0], at(3, 6) = kz[1], at(6, 3) = kz[1], at(6, 6) = kz[2];
 }
@@ -348,8 +332,60 @@ void ResetHistories(const Model& m, Histories& h) {
   h.springs.assign(m.nspring, SpringState{});
 }
 
-void PackBeamBlocks(Model& m) {
-  m.beam_blocks.clear();
+std::array<double, 3> CondenseBendingBlock(const std::array<double, 3>& k,
+                                           const std::array<EndFixity, 2>& ends) {
+  // A pinned end carries no moment, so its row and column vanish and the
+  // other end sees a - b²/c (or c - b²/a). A block without stiffness at the
+  // released end (c = 0, so b = 0: the block is positive semi-definite) has
+  // nothing to condense.
+  const bool pi = ends[0] == EndFixity::kPinned;
+  const bool pj = ends[1] == EndFixity::kPinned;
+  if (pi && pj) return {0, 0, 0};
+  if (pj) return {k[2] > 0 ? k[0] - k[1] * k[1] / k[2] : k[0], 0, 0};
+  if (pi) return {0, 0, k[0] > 0 ? k[2] - k[1] * k[1] / k[0] : k[2]};
+  return k;
+}
+
+namespace {
+
+// Beam b's constants into lane l of blk.
+void PutConstants(const BeamConstants& bc, int l, Model::BeamBlock& blk) {
+  auto& c = blk.c;
+  for (int k = 0; k < 3; ++k) c[kBlockRi + k][l] = bc.r_i[k], c[kBlockRj + k][l] = bc.r_j[k];
+  const Quat& qi = bc.q_iE0;
+  const Quat& qj = bc.q_jE0;
+  c[kBlockQi][l] = qi.w(), c[kBlockQi + 1][l] = qi.x(), c[kBlockQi + 2][l] = qi.y(), c[kBlockQi + 3][l] = qi.z();
+  c[kBlockQj][l] = qj.w(), c[kBlockQj + 1][l] = qj.x(), c[kBlockQj + 2][l] = qj.y(), c[kBlockQj + 3][l] = qj.z();
+  c[kBlockL0][l] = bc.L0;
+  c[kBlockKa][l] = bc.ka;
+  c[kBlockKt][l] = bc.kt;
+  for (int k = 0; k < 3; ++k) c[kBlockKy + k][l] = bc.ky[k], c[kBlockKz + k][l] = bc.kz[k];
+  for (int k = 0; k < 4; ++k) c[kBlockCd + k][l] = bc.cd[k];
+}
+
+// `ids` in blocks of four (a last partial block repeats its last beam);
+// lane[b] = 4 block + lane.
+std::vector<Model::BeamBlock> Blocks(const std::vector<int>& ids,
+                                     const std::vector<BeamConstants>& constants,
+                                     std::vector<int>& lane) {
+  std::vector<Model::BeamBlock> blocks;
+  for (size_t first = 0; first < ids.size(); first += 4) {
+    Model::BeamBlock blk;
+    blk.n = static_cast<int>(std::min<size_t>(4, ids.size() - first));
+    for (int l = 0; l < 4; ++l) {
+      const int b = ids[first + std::min(l, blk.n - 1)];
+      blk.beam[l] = b;
+      if (l < blk.n) lane[b] = static_cast<int>(4 * blocks.size()) + l;
+      PutConstants(constants[b], l, blk);
+    }
+    blocks.push_back(blk);
+  }
+  return blocks;
+}
+
+}  // namespace
+
+void PackBeamBlocks(Model& m, const std::vector<BeamConstants>& constants) {
   m.beam_nonlinear_ids.clear();
   m.beam_nl_slot.assign(m.nbeam, -1);
   m.beam_lane.assign(m.nbeam, -1);
@@ -362,30 +398,28 @@ void PackBeamBlocks(Model& m) {
     m.beam_nl_slot[b] = static_cast<int>(m.beam_nonlinear_ids.size());
     m.beam_nonlinear_ids.push_back(b);
   }
-  for (size_t first = 0; first < linear.size(); first += 4) {
-    Model::BeamBlock blk;
-    blk.n = static_cast<int>(std::min<size_t>(4, linear.size() - first));
-    for (int l = 0; l < 4; ++l) {
-      const int b = linear[first + std::min(l, blk.n - 1)];
-      blk.beam[l] = b;
-      if (l < blk.n) m.beam_lane[b] = static_cast<int>(4 * m.beam_blocks.size()) + l;
-      auto& c = blk.c;
-      for (int k = 0; k < 3; ++k) c[kBlockRi + k][l] = m.beam_r_i[b][k], c[kBlockRj + k][l] = m.beam_r_j[b][k];
-      const Quat& qi = m.beam_q_iE0[b];
-      const Quat& qj = m.beam_q_jE0[b];
-      c[kBlockQi][l] = qi.w(), c[kBlockQi + 1][l] = qi.x(), c[kBlockQi + 2][l] = qi.y(), c[kBlockQi + 3][l] = qi.z();
-      c[kBlockQj][l] = qj.w(), c[kBlockQj + 1][l] = qj.x(), c[kBlockQj + 2][l] = qj.y(), c[kBlockQj + 3][l] = qj.z();
-      c[kBlockL0][l] = m.beam_L0[b];
-      c[kBlockKa][l] = m.beam_ka[b];
-      c[kBlockKt][l] = m.beam_kt[b];
-      const auto ky = CondensedBlock(m.beam_kby[b], m.beam_ends[b]);
-      const auto kz = CondensedBlock(m.beam_kbz[b], m.beam_ends[b]);
-      for (int k = 0; k < 3; ++k) c[kBlockKy + k][l] = ky[k], c[kBlockKz + k][l] = kz[k];
-      for (int k = 0; k < 4; ++k) c[kBlockCd + k][l] = m.beam_cdamp[b][k];
-    }
-    m.beam_blocks.push_back(blk);
-  }
+  m.beam_blocks = Blocks(linear, constants, m.beam_lane);
+  std::vector<int> nl_lane(m.nbeam, -1);  // equals beam_nl_slot
+  m.beam_nl_blocks = Blocks(m.beam_nonlinear_ids, constants, nl_lane);
 }
 
+BeamConstants GetBeamConstants(const Model& m, int b) {
+  const bool nl = m.beam_nl_slot[b] >= 0;
+  const int lane = nl ? m.beam_nl_slot[b] : m.beam_lane[b];
+  const Model::BeamBlock& blk = (nl ? m.beam_nl_blocks : m.beam_blocks)[lane / 4];
+  const int l = lane % 4;
+  auto f = [&](int field) { return blk.c[field][l]; };
+  BeamConstants bc;
+  bc.r_i = Vec3(f(kBlockRi), f(kBlockRi + 1), f(kBlockRi + 2));
+  bc.r_j = Vec3(f(kBlockRj), f(kBlockRj + 1), f(kBlockRj + 2));
+  bc.q_iE0 = Quat(f(kBlockQi), f(kBlockQi + 1), f(kBlockQi + 2), f(kBlockQi + 3));
+  bc.q_jE0 = Quat(f(kBlockQj), f(kBlockQj + 1), f(kBlockQj + 2), f(kBlockQj + 3));
+  bc.L0 = f(kBlockL0);
+  bc.ka = f(kBlockKa);
+  bc.kt = f(kBlockKt);
+  for (int k = 0; k < 3; ++k) bc.ky[k] = f(kBlockKy + k), bc.kz[k] = f(kBlockKz + k);
+  for (int k = 0; k < 4; ++k) bc.cd[k] = f(kBlockCd + k);
+  return bc;
+}
 
 }  // namespace openkrash

@@ -90,8 +90,31 @@ void SetBeamHistory(const Model& model, Histories& h, int b, const BeamState& s)
 // Histories of the right sizes for the model, all zero.
 void ResetHistories(const Model& model, Histories& h);
 
-// Fills model.beam_blocks and beam_nonlinear_ids from the compiled beams.
-void PackBeamBlocks(Model& model);
+// One beam's constants (what Model::BeamBlock stores lane by lane).
+struct BeamConstants {
+  Vec3 r_i = Vec3::Zero(), r_j = Vec3::Zero();  // node offsets, body axes
+  Quat q_iE0 = Quat::Identity(), q_jE0 = Quat::Identity();  // initial beam frame in the bodies
+  double L0 = 0;                                 // initial length
+  double ka = 0, kt = 0;                         // axial, torsion stiffness
+  // Bending blocks on (θi, θj) as {a, b, c} of [a b; b c], about the beam
+  // y axis (bending in the x-z plane) and about z, condensed for the end
+  // fixity (CondenseBendingBlock).
+  std::array<double, 3> ky{}, kz{};
+  // Damping: generalised damping = cd * K * q̇ per block (axial, torsion,
+  // bend-y, bend-z); cd = 2 ζ / ω of that block.
+  std::array<double, 4> cd{};
+};
+BeamConstants GetBeamConstants(const Model& model, int beam);
+
+// The bending block [a b; b c] with released (pinned) ends condensed out.
+std::array<double, 3> CondenseBendingBlock(const std::array<double, 3>& k,
+                                           const std::array<EndFixity, 2>& ends);
+
+// Sorts the compiled beams into linear and nonlinear ones (beam_nonlinear,
+// set) and stores `constants` (one per beam, in model order) as
+// model.beam_blocks and beam_nl_blocks, with beam_nonlinear_ids,
+// beam_nl_slot and beam_lane.
+void PackBeamBlocks(Model& model, const std::vector<BeamConstants>& constants);
 
 // Axial σ = N/A, the largest outer-fibre σ at end i and at end j (axial
 // plus both bendings at the extreme fibres cy, cz) and the larger fibre
@@ -102,7 +125,7 @@ std::array<double, 4> BeamStresses(const Model& model, int beam, const BeamVec& 
 // The six KRASH deflections (x, y, z, θx, θy, θz) from q and length L.
 std::array<double, 6> BeamDeflections(const BeamVec& q, double L);
 
-// Tangent stiffness K_t (7×7, row-major) for the end fixity of the beam.
+// Elastic stiffness K (7×7, row-major) for the end fixity of the beam.
 void BeamStiffnessMatrix(const Model& model, int beam, double* K77);
 
 // Elastic strain energy ½ qᵀ K q of a linear beam (tests).

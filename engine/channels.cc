@@ -33,7 +33,7 @@ void EachMass(const SampleContext& c, double* out, F f) {
 }
 
 double BeamLength(const SampleContext& c, int b) {
-  return c.ws.beam_length[b] > 0 ? c.ws.beam_length[b] : c.model.beam_L0[b];
+  return c.ws.beam_length[b] > 0 ? c.ws.beam_length[b] : GetBeamConstants(c.model, b).L0;
 }
 
 // One stress value of every beam (BeamStresses: axial N/A, outer fibre at

@@ -50,7 +50,7 @@ class Compiler {
     if (d_.empty()) ApplySymmetry();
     CompileAuxiliary(spec_, m_, d_);
     if (!d_.empty()) throw InputError(spec_.file, d_);
-    PackBeamBlocks(m_);
+    PackBeamBlocks(m_, beam_constants_);
     m_.mass_inv_m.resize(m_.nmass);
     for (int i = 0; i < m_.nmass; ++i) m_.mass_inv_m[i] = 1.0 / m_.mass_m[i];
     m_.mass_kinematic.clear();
@@ -331,7 +331,7 @@ class Compiler {
       if (bs.id.empty()) Err(p + "/id", "missing id");
       else if (!beam_ids.insert(bs.id).second) Err(p + "/id", "duplicate beam id \"" + bs.id + "\"");
       int ma = -1, mb = -1;
-      Vec3 ra, rb;
+      Vec3 ra = Vec3::Zero(), rb = Vec3::Zero();
       bool ok = ResolveEnd(bs.from, p + "/from", &ma, &ra);
       ok = ResolveEnd(bs.to, p + "/to", &mb, &rb) && ok;
       if (ok && ma == mb) {
@@ -480,16 +480,16 @@ class Compiler {
       m_.beam_id.push_back(bs.id);
       m_.beam_mass_i.push_back(std::max(ma, 0));
       m_.beam_mass_j.push_back(std::max(mb, 0));
-      m_.beam_r_i.push_back(ra);
-      m_.beam_r_j.push_back(rb);
-      m_.beam_q_iE0.push_back(q_WE);  // body frames are the ground frame here;
-      m_.beam_q_jE0.push_back(q_WE);  // initial attitude is applied later
-      m_.beam_L0.push_back(L);
-      m_.beam_ka.push_back(ka);
-      m_.beam_kt.push_back(kt);
-      m_.beam_kby.push_back(kby);
-      m_.beam_kbz.push_back(kbz);
-      m_.beam_ends.push_back(ends);
+      BeamConstants bc;
+      bc.r_i = ra;
+      bc.r_j = rb;
+      bc.q_iE0 = q_WE;  // body frames are the ground frame here;
+      bc.q_jE0 = q_WE;  // initial attitude is applied later
+      bc.L0 = L;
+      bc.ka = ka;
+      bc.kt = kt;
+      bc.ky = CondenseBendingBlock(kby, ends);
+      bc.kz = CondenseBendingBlock(kbz, ends);
       m_.beam_section.push_back(sec);
       m_.beam_yield.push_back(yield);
       m_.beam_ultimate.push_back(ultimate);
@@ -520,7 +520,8 @@ class Compiler {
         cd[2] = coef((kby[0] + 2 * kby[1] + kby[2]) / (Lk * Lk), m_eff);
         cd[3] = coef((kbz[0] + 2 * kbz[1] + kbz[2]) / (Lk * Lk), m_eff);
       }
-      m_.beam_cdamp.push_back(cd);
+      bc.cd = cd;
+      beam_constants_.push_back(bc);
     }
   }
 
@@ -1133,6 +1134,7 @@ class Compiler {
   std::set<std::string> ids_;
   std::map<std::string, int> mass_index_, node_index_;
   std::vector<Vec3> spring_tips_;
+  std::vector<BeamConstants> beam_constants_;  // per beam, for PackBeamBlocks
   double ground_mu_s_ = 0;
 };
 

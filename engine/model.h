@@ -33,6 +33,21 @@ enum class EndFixity { kFixed, kPinned };
 inline constexpr int kBeamQ = 7;
 using BeamVec = std::array<double, kBeamQ>;
 
+// Field order of a beam block's constants (Model::BeamBlock::c).
+enum BeamField : int {
+  kBlockRi = 0,   // node offset i, body axes (3)
+  kBlockRj = 3,   // node offset j (3)
+  kBlockQi = 6,   // beam frame at end i in its body, w x y z (4)
+  kBlockQj = 10,  // at end j (4)
+  kBlockL0 = 14,  // initial length
+  kBlockKa = 15,  // axial stiffness
+  kBlockKt = 16,  // torsion stiffness
+  kBlockKy = 17,  // bending block about y on (θi, θj), condensed for the end fixity (3)
+  kBlockKz = 20,  // about z (3)
+  kBlockCd = 23,  // damping coefficients: axial, torsion, bend-y, bend-z (4)
+  kBeamFields = 27,
+};
+
 // A prescribed time history at a mass: acceleration (kinematic mass), or an
 // applied force or moment (free mass).
 struct PrescribedLoad {
@@ -108,17 +123,11 @@ struct Model {
   int nbeam = 0;
   std::vector<std::string> beam_id;
   std::vector<int> beam_mass_i, beam_mass_j;
-  std::vector<Vec3> beam_r_i, beam_r_j;      // node offsets in body axes
-  std::vector<Quat> beam_q_iE0, beam_q_jE0;  // initial beam frame in bodies
-  std::vector<double> beam_L0;               // initial length
-  std::vector<double> beam_ka, beam_kt;      // axial, torsion stiffness
-  // Bending blocks on (θi, θj), fixed-fixed, [a b; b c] as {a, b, c}:
-  // about the beam y axis (bending in the x-z plane) and about z.
-  std::vector<std::array<double, 3>> beam_kby, beam_kbz;
-  std::vector<std::array<EndFixity, 2>> beam_ends;  // end i, end j
-  // Damping: generalised damping = cdamp * K * q̇ per block (axial,
-  // torsion, bend-y, bend-z); cdamp = 2 ζ / ω of that block.
-  std::vector<std::array<double, 4>> beam_cdamp;
+  // The constants of each beam's deformation and loads (node offsets,
+  // initial frames and length, stiffnesses with the bending blocks
+  // condensed for the end fixity, damping coefficients) are stored once,
+  // lane by lane, in beam_blocks / beam_nl_blocks below: GetBeamConstants
+  // (beam.h) reads one beam's.
   std::vector<bool> beam_damp_kr;
   // Section data for stresses (0 when the beam was given by stiffnesses).
   std::vector<std::array<double, 6>> beam_section;  // A, Iy, Iz, J, cy, cz
@@ -140,22 +149,24 @@ struct Model {
   };
   std::vector<std::vector<Lic>> beam_lic;
   std::vector<bool> beam_nonlinear;  // any curve, hinge or rupture rule
-  // The linear beams in blocks of four for the batched kernel
-  // (beam_kernel.h), in model order, with the constants the kernel needs
-  // laid out lane by lane ([field][lane], field order kBlock* in
-  // simd/beam_block_io.h); a last partial block repeats its last beam. Set
-  // by PackBeamBlocks() from the per-beam arrays above, which stay the
-  // model's own (everything but the linear kernel reads those): c is the
-  // kernel's layout of them, derived, as mass_I_soa is of mass_I.
+  // Every beam's constants in blocks of four, laid out lane by lane for
+  // the lane passes (beam_lanes.h): c[field][lane], fields BeamField below.
+  // beam_blocks holds the linear beams in model order, beam_nl_blocks the
+  // nonlinear ones in beam_nonlinear_ids order; a last partial block
+  // repeats its last beam. This is the only copy (PackBeamBlocks, beam.h);
+  // code that wants one beam's constants calls GetBeamConstants.
   struct BeamBlock {
     std::array<int, 4> beam{};
     int n = 0;
-    std::array<std::array<double, 4>, 27> c{};
+    std::array<std::array<double, 4>, kBeamFields> c{};
   };
   std::vector<BeamBlock> beam_blocks;
+  std::vector<BeamBlock> beam_nl_blocks;
   std::vector<int> beam_nonlinear_ids;  // in model order
   std::vector<int> beam_nl_slot;        // per beam: index in beam_nonlinear_ids, or -1
   std::vector<int> beam_lane;           // per beam: 4 block + lane in beam_blocks, or -1
+                                        // (a nonlinear beam: 4 block + lane in
+                                        // beam_nl_blocks is its beam_nl_slot)
 
   // --- curves shared by beams and springs (curve.h) ---
   std::vector<std::string> curve_id;

@@ -65,12 +65,13 @@ void EstimateStableStep(Model& m) {
 
   for (int b = 0; b < m.nbeam; ++b) {
     const int ma = m.beam_mass_i[b], mb = m.beam_mass_j[b];
-    const Vec3 r_i = m.init_q[ma] * m.beam_r_i[b];
-    const Vec3 r_j = m.init_q[mb] * m.beam_r_j[b];
+    const BeamConstants bc = GetBeamConstants(m, b);
+    const Vec3 r_i = m.init_q[ma] * bc.r_i;
+    const Vec3 r_j = m.init_q[mb] * bc.r_j;
     const Vec3 chord = (m.init_p[mb] + r_j) - (m.init_p[ma] + r_i);
     const double L = chord.norm();
     const Vec3 ex = chord / L;
-    const Mat3 R_WE = (m.init_q[ma] * m.beam_q_iE0[b]).toRotationMatrix();
+    const Mat3 R_WE = (m.init_q[ma] * bc.q_iE0).toRotationMatrix();
     // v_rel = V * u with u = (v_A, w_A, v_B, w_B).
     Eigen::Matrix<double, 3, 12> V;
     V << -Mat3::Identity(), Skew(r_i), Mat3::Identity(), -Skew(r_j);

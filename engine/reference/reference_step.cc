@@ -87,11 +87,12 @@ bool Covers(const Model& m, std::string* why) {
 
 LinearBeamResult LinearBeam(const Model& m, int b, const BodyStates& y, const BeamState& s0) {
   const int a = m.beam_mass_i[b], c = m.beam_mass_j[b];
+  const BeamConstants bc = GetBeamConstants(m, b);
   const Mat3 Ra = y.q_WB[a].toRotationMatrix(), Rc = y.q_WB[c].toRotationMatrix();
   const Vec3 w_a = Ra * y.w_B[a], w_c = Rc * y.w_B[c];  // ground axes
 
   // Where the nodes are: the chord from node i to node j.
-  const Vec3 r_i = Ra * m.beam_r_i[b], r_j = Rc * m.beam_r_j[b];
+  const Vec3 r_i = Ra * bc.r_i, r_j = Rc * bc.r_j;
   const Vec3 chord = (y.p_W[c] + r_j) - (y.p_W[a] + r_i);
   const double L = chord.norm();
   const Vec3 ex = chord / L;
@@ -99,8 +100,8 @@ LinearBeamResult LinearBeam(const Model& m, int b, const BodyStates& y, const Be
   // The end frames, the mean frame M (the two on the same side of the
   // quaternion sphere), and the co-rotating frame E = A M, A the shortest
   // arc that turns M's x axis onto the chord.
-  const Quat qi = y.q_WB[a] * m.beam_q_iE0[b];
-  Quat qj = y.q_WB[c] * m.beam_q_jE0[b];
+  const Quat qi = y.q_WB[a] * bc.q_iE0;
+  Quat qj = y.q_WB[c] * bc.q_jE0;
   if (qi.dot(qj) < 0) qj.coeffs() = -qj.coeffs();
   const Eigen::Vector4d qs = qi.coeffs() + qj.coeffs();
   const Quat M = Normalized(qs);
@@ -112,7 +113,7 @@ LinearBeamResult LinearBeam(const Model& m, int b, const BodyStates& y, const Be
   const Vec3 th_i = RotationVector(E.conjugate() * qi);
   const Vec3 th_j = RotationVector(E.conjugate() * qj);
   BeamVec q;
-  q[0] = L - m.beam_L0[b];
+  q[0] = L - bc.L0;
   for (int k = 0; k < 3; ++k) q[1 + k] = th_i[k], q[4 + k] = th_j[k];
 
   // Their rates. E's angular velocity: ω_E = ex × ėx + s_E ex with the spin
@@ -145,7 +146,7 @@ LinearBeamResult LinearBeam(const Model& m, int b, const BodyStates& y, const Be
   const Vec7 qd_v = Eigen::Map<const Vec7>(qd.data());
   const Vec7 dq = q_v - q0;
   const Vec7 g = g0 + K * dq;
-  const auto& cd = m.beam_cdamp[b];
+  const auto& cd = bc.cd;
   Vec7 c_of;
   c_of << cd[0], cd[1], cd[2], cd[3], cd[1], cd[2], cd[3];
   const Vec7 gd = c_of.cwiseProduct(K * qd_v);

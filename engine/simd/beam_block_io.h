@@ -1,12 +1,11 @@
 #pragma once
-// Lanes in and out of the beam kernel (engine/beam_kernel.h): the layout of
-// a linear-beam block's constants (Model::BeamBlock::c, filled by
-// PackBeamBlocks in beam.cc), reading them as a D4 (all four lanes) or a
-// double (lane l), and gathering the end masses' data into lanes. Data
+// Lanes in and out of the beam kernel (engine/beam_kernel.h): reading a
+// beam block's constants (Model::BeamBlock::c, fields BeamField in
+// model.h, filled by PackBeamBlocks in beam.cc) as a D4 (all four lanes) or
+// a double (lane l), and gathering the end masses' data into lanes. Data
 // movement only; engine/beam_lanes.h is the pass that uses it.
 #include <array>
 #include <cstring>
-#include <tuple>
 
 #include "engine/beam_kernel.h"
 #include "engine/model.h"
@@ -20,22 +19,6 @@
 namespace openkrash::beam_lanes {
 
 namespace bk = beam_kernel;
-
-// Field order of Model::BeamBlock::c.
-enum BlockField : int {
-  kBlockRi = 0,    // node offset i, body axes (3)
-  kBlockRj = 3,    // node offset j (3)
-  kBlockQi = 6,    // beam frame at end i in its body, w x y z (4)
-  kBlockQj = 10,   // at end j (4)
-  kBlockL0 = 14,
-  kBlockKa = 15,
-  kBlockKt = 16,
-  kBlockKy = 17,   // bending block about y, condensed for the end fixity (3)
-  kBlockKz = 20,   // about z (3)
-  kBlockCd = 23,   // damping coefficients (4)
-  kBlockFields = 27,
-};
-static_assert(kBlockFields == std::tuple_size_v<decltype(Model::BeamBlock::c)>);
 
 // Reads a block's constants: a D4 takes all four lanes, a double lane l.
 // Per-lane data from elsewhere comes through lanes::Gather.

@@ -1,6 +1,7 @@
 // Linear beams: frequencies, static deflection, end fixity, energy.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstring>
 
 #include "engine/beam.h"
 #include "engine/energy.h"
@@ -298,4 +299,71 @@ TEST_CASE("a beam with axial stiffness only oscillates at sqrt(k/m) and stays fi
     // 2e-6 per period, far below the 1e-3 asked.
     CHECK(x_max == Approx(0.1 / std::sqrt(k / m)).epsilon(1e-3));
   }
+}
+
+// The hinge update (beam.cc TangentBlock) releases hinged ends from the
+// block already condensed for the end fixity (that block is all the model
+// stores). That is only right if condensing twice equals condensing the
+// fixed-fixed block once for both releases, bit for bit: checked for every
+// combination of end fixity and hinges on random positive-definite blocks,
+// against the formula written out here.
+TEST_CASE("condensing a condensed bending block for hinges equals one condensation",
+          "[beam]") {
+  auto direct = [](const std::array<double, 3>& k, bool pi, bool pj) -> std::array<double, 3> {
+    if (pi && pj) return {0, 0, 0};
+    if (pj) return {k[0] - k[1] * k[1] / k[2], 0, 0};
+    if (pi) return {0, 0, k[2] - k[1] * k[1] / k[0]};
+    return k;
+  };
+  auto fix = [](bool pinned) { return pinned ? EndFixity::kPinned : EndFixity::kFixed; };
+  uint64_t seed = 12345;
+  auto uniform = [&] {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(seed >> 11) * 0x1.0p-53;
+  };
+  int cases = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    // A PSD block: a = 4EI/L-like, b = 2EI/L-like with |b| < sqrt(a c).
+    const double a = 1 + 1e6 * uniform(), c = 1 + 1e6 * uniform();
+    const double b = (2 * uniform() - 1) * 0.99 * std::sqrt(a * c);
+    const std::array<double, 3> k{a, b, c};
+    for (int mask = 0; mask < 16; ++mask) {
+      const bool fi = mask & 1, fj = mask & 2, hi = mask & 4, hj = mask & 8;
+      const auto fixed = CondenseBendingBlock(k, {fix(fi), fix(fj)});
+      const auto twice = CondenseBendingBlock(fixed, {fix(hi), fix(hj)});
+      const auto once = direct(k, fi || hi, fj || hj);
+      for (int e = 0; e < 3; ++e) {
+        INFO("trial " << trial << " mask " << mask << " entry " << e);
+        CHECK(std::memcmp(&twice[e], &once[e], sizeof(double)) == 0);
+      }
+      ++cases;
+    }
+  }
+  CHECK(cases == 3200);
+}
+
+TEST_CASE("a beam's constants are stored once, condensed for its end fixity", "[beam]") {
+  auto compile = [](const std::string& ends) {
+    ModelSpec s = Spec(0.01, 1e-4);
+    MassSpec root = Mass("root", 1, {0, 0, 0});
+    root.fixed = true;
+    s.masses.push_back(root);
+    s.masses.push_back(Mass("tip", 1.0, {1, 0, 0}));
+    s.beams.push_back(Beam("link", "root", "tip", Section{}, ends));
+    return Compile(s);
+  };
+  const Model ff = compile("fixed-fixed"), fp = compile("fixed-pinned");
+  const BeamConstants a = GetBeamConstants(ff, 0), b = GetBeamConstants(fp, 0);
+  CHECK(a.L0 == 1.0);
+  CHECK(b.L0 == 1.0);
+  CHECK(b.ka == a.ka);
+  CHECK(b.kt == a.kt);
+  CHECK(b.ky[0] == a.ky[0] - a.ky[1] * a.ky[1] / a.ky[2]);
+  CHECK(b.ky[1] == 0);
+  CHECK(b.ky[2] == 0);
+  double K[49];
+  BeamStiffnessMatrix(fp, 0, K);
+  CHECK(K[2 * 7 + 2] == b.ky[0]);
+  CHECK(K[5 * 7 + 5] == 0);
+  CHECK(K[0] == b.ka);
 }

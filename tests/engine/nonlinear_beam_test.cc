@@ -269,7 +269,7 @@ TEST_CASE("a beam section can name a bundled material and reports stress over yi
   s.beams[0].section->E.reset();
   s.beams[0].section->G.reset();
   Rig r(s);
-  CHECK(r.m.beam_ka[0] == Approx(FindMaterial("Al-2024-T3")->E * 1e-4));
+  CHECK(GetBeamConstants(r.m, 0).ka == Approx(FindMaterial("Al-2024-T3")->E * 1e-4));
   REQUIRE(r.m.beam_yield[0] > 2e8);
   r.Place(Vec3(1.001, 0, 0), Quat::Identity());
   const auto st = BeamStresses(r.m, 0, r.beam().g);
