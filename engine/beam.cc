@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 #include "engine/beam_kernel.h"
 #include "engine/beam_lanes.h"
+#include "engine/nonlinear_beam.h"
+#include "engine/nonlinear_beam_lanes.h"
 #include "engine/simd/beam_block_io.h"
 #include "engine/simd/kernels.h"
 #include "engine/workspace.h"
@@ -26,7 +29,8 @@ inline std::array<double, 3> TangentBlock(const std::array<double, 3>& k, bool h
 
 // The Figure-6 update of every direction with a curve, the coupled-block
 // governors and the plastic hinges (see beam.h).
-void NonlinearUpdate(const Model& m, int b, const BeamConstants& bc, const BeamVec& q0, const BeamNonlinearState& s0,
+void NonlinearUpdate(const Model& m, int b, const beam_kernel::LinearInput<double>& kc,
+                     const BeamVec& q0, const BeamNonlinearState& s0,
                      BeamNonlinearState& s1, const BeamVec& q,
                      const BeamVec& dq, double L, BeamVec& g, std::array<double, 2>& kr_block,
                      std::array<double, 3>& ky_out, std::array<double, 3>& kz_out,
@@ -52,7 +56,7 @@ void NonlinearUpdate(const Model& m, int b, const BeamConstants& bc, const BeamV
   }
 
   // Axial and torsion follow their curves exactly.
-  const double ka = bc.ka, kt = bc.kt;
+  const double ka = kc.ka, kt = kc.kt;
   if (curve[0] >= 0) g[0] = s1.hyst[0].f;
   else g[0] += ka * dq[0];
   if (curve[3] >= 0) {
@@ -81,7 +85,9 @@ void NonlinearUpdate(const Model& m, int b, const BeamConstants& bc, const BeamV
     kr_block[blk] = kr;
     if (s1.governor[blk] >= 0) kr_out[lat] = kr_out[rot] = kr;
 
-    const auto& kfix = blk == 0 ? bc.ky : bc.kz;  // condensed for the end fixity
+    // The block condensed for the end fixity.
+    const double* kk = blk == 0 ? kc.ky : kc.kz;
+    const std::array<double, 3> kfix{kk[0], kk[1], kk[2]};
     const double dqi = dq[qi], dqj = dq[qj];
     bool hi = s1.hinge[0][blk], hj = s1.hinge[1][blk];
     // A hinge unloads (fixes again) when the fixed-coded increment at its
@@ -145,50 +151,62 @@ bool CheckRupture(const Model& m, int b, const BeamVec& q, const BeamVec& g, dou
   return false;
 }
 
-// The lane pieces of the linear pass (beam_lanes.h), which a nonlinear
-// beam runs on one lane.
-namespace bk = beam_kernel;
-using beam_lanes::AddNodeLoads;
-using beam_lanes::BookPeaks;
-using beam_lanes::EndPointers;
-using beam_lanes::GatherEnds;
-using beam_lanes::Get;
-using beam_lanes::LaneIO;
-using beam_lanes::PointEnds;
+}  // namespace
 
-// One nonlinear beam (KR hysteresis, hinges, rupture): scalar.
-void NonlinearBeam(const Model& m, int b, const BodyStates& y, const Histories& base,
-                   Histories& next, double dt, Workspace& ws) {
+// The per-lane pieces of the nonlinear pass (nonlinear_beam_lanes.h).
+namespace nonlinear_beam {
+namespace {
+
+// dst = src for a plain struct of a few hundred bytes, as 16-byte moves.
+// A plain assignment of BeamNonlinearState (~600 bytes) compiles to
+// `rep movsq`, whose start-up alone was a tenth of a KR beam's step
+// (bench/RESULTS.md, issue 21); the unrolled moves copy the same bytes.
+template <class T>
+inline void CopyPlain(T& dst, const T& src) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  constexpr size_t n = sizeof(T);
+  auto* d = reinterpret_cast<unsigned char*>(&dst);
+  const auto* s = reinterpret_cast<const unsigned char*>(&src);
+#pragma GCC unroll 64
+  for (size_t i = 0; i + 16 <= n; i += 16) {
+    unsigned char v[16];
+    __builtin_memcpy(v, s + i, 16);
+    __builtin_memcpy(d + i, v, 16);
+  }
+  constexpr size_t tail = n % 16;
+  if constexpr (tail != 0) __builtin_memcpy(d + n - tail, s + n - tail, tail);
+}
+
+}  // namespace
+
+namespace bk = beam_kernel;
+
+bool CarryRuptured(const Model& m, int b, const Histories& base, Histories& next,
+                   Workspace& ws) {
+  const int slot = m.beam_nl_slot[b];
+  if (!base.beams[slot].ruptured) return false;
+  next.beams[slot] = base.beams[slot];
+  next.beams_nl[slot] = base.beams_nl[slot];
+  ws.beam_g_total[b] = BeamVec{};  // carries nothing; peaks stay
+  return true;
+}
+
+bool UpdateLane(const Model& m, int b, const bk::LinearInput<double>& fixed, const BeamVec& q,
+                double L, const Histories& base, Histories& next, Workspace& ws,
+                bk::LinearInput<double>& li) {
   const int slot = m.beam_nl_slot[b];
   const BeamState& s0 = base.beams[slot];
   BeamState& s1 = next.beams[slot];
   const BeamNonlinearState& n0 = base.beams_nl[slot];
   BeamNonlinearState& n1 = next.beams_nl[slot];
-  s1 = s0;
-  n1 = n0;
-  if (s0.ruptured) {
-    ws.beam_g_total[b] = BeamVec{};  // carries nothing; peaks stay
-    return;
-  }
-  const BeamConstants bc = GetBeamConstants(m, b);
-  bk::PoseInput<double> in;
-  EndPointers<1> ends;
-  PointEnds(m, y, ws, 0, b, ends);
-  GatherEnds(LaneIO<double>{}, ends, in);
-  in.r_iB = {bc.r_i.x(), bc.r_i.y(), bc.r_i.z()};
-  in.r_jB = {bc.r_j.x(), bc.r_j.y(), bc.r_j.z()};
-  in.q_iE0 = {bc.q_iE0.w(), bc.q_iE0.x(), bc.q_iE0.y(), bc.q_iE0.z()};
-  in.q_jE0 = {bc.q_jE0.w(), bc.q_jE0.x(), bc.q_jE0.y(), bc.q_jE0.z()};
-  in.L0 = bc.L0;
-  bk::Pose<double> p;
-  bk::BeamPoseT(in, p);
-  BeamVec q, qd, dq;
-  for (int k = 0; k < kBeamQ; ++k) q[k] = p.q[k], qd[k] = p.qd[k], dq[k] = q[k] - s0.q[k];
-  const double L = p.L;
+  CopyPlain(s1, s0);
+  CopyPlain(n1, n0);
+  BeamVec dq;
+  for (int k = 0; k < kBeamQ; ++k) dq[k] = q[k] - s0.q[k];
   BeamVec g = s0.g;
   std::array<double, 2> kr_block{1.0, 1.0};
   std::array<double, 3> ky, kz;
-  NonlinearUpdate(m, b, bc, s0.q, n0, n1, q, dq, L, g, kr_block, ky, kz, ws);
+  NonlinearUpdate(m, b, fixed, s0.q, n0, n1, q, dq, L, g, kr_block, ky, kz, ws);
   // Rupture: deflection limits and load interaction curves.
   if (CheckRupture(m, b, q, g, L, s1)) {
     s1.ruptured_at = ws.time;
@@ -197,17 +215,16 @@ void NonlinearBeam(const Model& m, int b, const BodyStates& y, const Histories& 
     s1.damping_power = 0;
     ws.beam_g_total[b] = BeamVec{};
     ws.beam_length[b] = L;
-    return;
+    return false;
   }
   // Damping proportional to each block's stiffness, optionally scaled by
   // the blocks' KR (KRASH 85): a softened beam damps less. Axial and
-  // torsion use the tangent KR of their own direction. The linear kernel
-  // then does the rest with the tangent blocks and these coefficients.
-  bk::LinearInput<double> li;
-  li.ka = bc.ka;
-  li.kt = bc.kt;
+  // torsion use the tangent KR of their own direction. The kernel then
+  // does the rest with the tangent blocks and these coefficients.
+  li.ka = fixed.ka;
+  li.kt = fixed.kt;
   for (int k = 0; k < 3; ++k) li.ky[k] = ky[k], li.kz[k] = kz[k];
-  const auto& cd = bc.cd;
+  const double* cd = fixed.cd;
   const bool dkr = m.beam_damp_kr[b];
   const auto& krd = ws.beam_kr[b];
   li.cd[0] = cd[0] * (dkr ? std::max(0.0, krd[0]) : 1.0);
@@ -215,25 +232,37 @@ void NonlinearBeam(const Model& m, int b, const BodyStates& y, const Histories& 
   li.cd[2] = cd[2] * (dkr ? std::max(0.0, kr_block[0]) : 1.0);
   li.cd[3] = cd[3] * (dkr ? std::max(0.0, kr_block[1]) : 1.0);
   // The kernel's elastic increment is K Δq; the nonlinear g is already
-  // known, so feed it as g0 with Δq = 0 (q0 = q) and add Δq's work here.
+  // known, so feed it as g0 with Δq = 0 (q0 = q); BookLane adds Δq's work.
   for (int k = 0; k < kBeamQ; ++k) li.q0[k] = q[k], li.g0[k] = g[k];
-  bk::LinearLoads<double> out;
-  bk::LinearLoadsT(p, li, out);
+  return true;
+}
+
+void BookLane(const Model& m, int b, const BeamVec& q, const BeamVec& g, const BeamVec& gd,
+              double L, double P, double dt, const Histories& base, Histories& next,
+              Workspace& ws) {
+  const int slot = m.beam_nl_slot[b];
+  const BeamState& s0 = base.beams[slot];
+  BeamState& s1 = next.beams[slot];
   double dW = 0;
-  for (int k = 0; k < kBeamQ; ++k) dW += 0.5 * (s0.g[k] + g[k]) * dq[k];
+  for (int k = 0; k < kBeamQ; ++k) dW += 0.5 * (s0.g[k] + g[k]) * (q[k] - s0.q[k]);
   s1.q = q;
   s1.g = g;
   s1.strain_work = s0.strain_work + dW;
-  s1.damping_work = s0.damping_work + 0.5 * (s0.damping_power + out.P) * dt;
-  s1.damping_power = out.P;
+  s1.damping_work = s0.damping_work + 0.5 * (s0.damping_power + P) * dt;
+  s1.damping_power = P;
   BeamVec& gt = ws.beam_g_total[b];
-  for (int k = 0; k < kBeamQ; ++k) gt[k] = g[k] + out.gd[k];
+  for (int k = 0; k < kBeamQ; ++k) gt[k] = g[k] + gd[k];
   ws.beam_length[b] = L;
-  BookPeaks(gt.data(), s0.peak_axial, s0.peak_moment2, s1.peak_axial, s1.peak_moment2);
-  AddNodeLoads(m, b, Get(out.F_j, 0), Get(out.M_a, 0), Get(out.M_b, 0), ws);
+  beam_lanes::BookPeaks(gt.data(), s0.peak_axial, s0.peak_moment2, s1.peak_axial,
+                        s1.peak_moment2);
 }
 
-}  // namespace
+void OneLane(const Model& m, int k, int l, const BodyStates& y, const Histories& base, double dt,
+             Histories& next, Workspace& ws) {
+  beam_lanes::NonlinearBlock<double>(m, k, l, 1, y, base, dt, next, ws);
+}
+
+}  // namespace nonlinear_beam
 
 const char* DirectionName(int d) {
   static const char* kNames[6] = {"x", "y", "z", "rx", "ry", "rz"};
@@ -290,7 +319,9 @@ void ComputeBeamForces(const Model& m, const BodyStates& y, const Histories& bas
 
 void ComputeNonlinearBeamForces(const Model& m, const BodyStates& y, const Histories& base,
                                 double dt, Histories& next, Workspace& ws) {
-  for (int b : m.beam_nonlinear_ids) NonlinearBeam(m, b, y, base, next, dt, ws);
+  // Four at a time through the lanes of the workspace's kernel table
+  // (nonlinear_beam_lanes.h), their data-dependent update lane by lane.
+  ws.kernels->nonlinear_beams(m, y, base, dt, next, ws);
 }
 
 BeamState GetBeamHistory(const Model& m, const Histories& h, int b) {

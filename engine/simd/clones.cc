@@ -17,6 +17,7 @@
 #include "engine/beam_lanes.h"
 #include "engine/krash_lanes.h"
 #include "engine/newton_euler_lanes.h"
+#include "engine/nonlinear_beam_lanes.h"
 #include "engine/readings_lanes.h"
 #include "engine/simd/lanes.h"
 
@@ -45,6 +46,11 @@ using lanes::D4;
                                        double dt, Histories& next, Workspace& ws, bool commit) {   \
     beam_lanes::LinearBeamsPass<T>(m, y, base, dt, next, ws, commit);                              \
   }                                                                                                \
+  BEAM_TARGET void NonlinearBeams##SUFFIX(const Model& m, const BodyStates& y,                     \
+                                          const Histories& base, double dt, Histories& next,       \
+                                          Workspace& ws) {                                         \
+    beam_lanes::NonlinearBeamsPass<T>(m, y, base, dt, next, ws);                                   \
+  }                                                                                                \
   TARGET void KrashPredict##SUFFIX(const Model& m, State& s, Workspace& ws) {                      \
     krash_lanes::KrashPass<T, true, kT>(m, s, ws);                                                 \
   }                                                                                                \
@@ -56,7 +62,8 @@ using lanes::D4;
     readings_lanes::ReadingsPass<T, kT>(m, s, ws, decay, ramp, mon);                               \
   }                                                                                                \
   constexpr Kernels k##SUFFIX{Isa::k##SUFFIX,         Rotations##SUFFIX,    NewtonEuler##SUFFIX,    \
-                              LinearBeams##SUFFIX,    KrashPredict##SUFFIX, KrashCorrect##SUFFIX, \
+                              LinearBeams##SUFFIX,    NonlinearBeams##SUFFIX, KrashPredict##SUFFIX, \
+                              KrashCorrect##SUFFIX,                                               \
                               Readings##SUFFIX};
 
 #define OPENKRASH_NO_TARGET

@@ -37,6 +37,10 @@ struct Kernels {
   // Evaluation::kCommit.
   void (*linear_beams)(const Model& model, const BodyStates& y, const Histories& base, double dt,
                        Histories& next, Workspace& ws, bool commit);
+  // The nonlinear beams, block by block, their hysteresis, hinges and
+  // rupture checks lane by lane (nonlinear_beam_lanes.h).
+  void (*nonlinear_beams)(const Model& model, const BodyStates& y, const Histories& base,
+                          double dt, Histories& next, Workspace& ws);
   // The KRASH predictor and corrector over the masses (krash_lanes.h).
   void (*krash_predict)(const Model& model, State& state, Workspace& ws);
   void (*krash_correct)(const Model& model, State& state, Workspace& ws);

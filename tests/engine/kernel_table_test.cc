@@ -6,9 +6,11 @@
 // masses with HIC and DRI), on a model with nonlinear beams and ground
 // contact as well.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstring>
 #include <vector>
 
+#include "engine/beam.h"
 #include "engine/restart.h"
 #include "engine/simd/kernels.h"
 #include "test_models.h"
@@ -104,4 +106,83 @@ TEST_CASE("the kernel table is the one chosen for the Simulation", "[simd]") {
   CHECK(def.workspace().kernels == &simd::DefaultKernels());
   CHECK(simd::DefaultKernels().isa == simd::DetectIsa());
   CHECK(simd::CpuSupports(simd::DetectIsa()));
+}
+
+namespace {
+
+// A whip: a fixed root and a chain of eight masses spun fast about z, on
+// soft beams, so the beam ends turn far from their chords (rotation
+// vectors past 0.1 rad: the lane passes' large-angle fallbacks, QuatLog's
+// atan2 and the closed-form tangent, run on some lanes) and the hinged,
+// KR-softened beams bend into their nonlinear range; one ruptures, so
+// its block's other beams go one at a time (the scalar path inside every
+// table, which must be baseline code: nonlinear_beam.h OneLane).
+ModelSpec Whip() {
+  ModelSpec s = Spec(0.02, 1e-5, "krash", 0);
+  MassSpec root = Mass("root", 5, {0, 0, 0});
+  root.fixed = true;
+  s.masses.push_back(root);
+  for (int i = 1; i <= 8; ++i)
+    s.masses.push_back(Mass("m" + std::to_string(i), 0.5, {0.2 * i, 0, 0}, {0.01, 0.01, 0.01}));
+  s.curves.push_back({"kr", "kr", {{0.0, 1.0}, {0.02, 1.0}, {0.5, 0.3}}, {}, "", "", "/curves/kr"});
+  Section soft;
+  soft.Iy = soft.Iz = 2e-11;
+  soft.J = 4e-11;
+  for (int i = 0; i < 8; ++i) {
+    BeamSpec b = Beam("b" + std::to_string(i), i == 0 ? "root" : "m" + std::to_string(i),
+                      "m" + std::to_string(i + 1), soft, "fixed-fixed", 0.01);
+    if (i % 2 == 1) b.kr = {{"rz", "kr"}, {"y", "kr"}};
+    if (i % 4 == 3) b.hinges.push_back({"both", "both", 0.05, "/beams/" + std::to_string(i) + "/hinges/0"});
+    if (i == 1) {
+      // Ruptures part way: its block then runs lane by lane.
+      RuptureSpec r;
+      r.limits = {{"rz", 0.05}};
+      b.rupture = r;
+    }
+    s.beams.push_back(b);
+  }
+  s.initial.angular_velocity = {0, 0, 40.0};
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("every kernel table gives the scalar table's bits at large beam rotations", "[simd]") {
+  const Model m = Compile(Whip());
+  REQUIRE(m.beam_blocks.size() == 1);
+  REQUIRE(m.beam_nl_blocks.size() == 1);
+  // The run reaches the large-angle branches (else the test shows nothing).
+  {
+    Simulation sim(m, simd::KernelsFor(simd::Isa::kScalar));
+    double th_max = 0;
+    const int64_t n = std::llround(m.t_end / m.dt);
+    for (int64_t k = 0; k < n; ++k) {
+      REQUIRE(sim.Step());
+      for (int b = 0; b < m.nbeam; ++b) {
+        const BeamState h = GetBeamHistory(m, sim.state().h, b);
+        for (int c : {1, 4})
+          th_max = std::max(th_max, std::sqrt(h.q[c] * h.q[c] + h.q[c + 1] * h.q[c + 1] +
+                                              h.q[c + 2] * h.q[c + 2]));
+      }
+    }
+    INFO("largest end rotation " << th_max << " rad");
+    CHECK(th_max > 0.3);
+    const int b5 = 1;
+    REQUIRE(m.beam_nl_slot[b5] >= 0);
+    const BeamState h5 = GetBeamHistory(m, sim.state().h, b5);
+    CHECK(h5.ruptured);
+    CHECK(h5.ruptured_at < 0.5 * m.t_end);
+  }
+  const std::vector<double> scalar = Run(m, simd::Isa::kScalar);
+  for (simd::Isa isa : {simd::Isa::kSse2, simd::Isa::kAvx2, simd::Isa::kAvx512}) {
+    INFO(simd::IsaName(isa));
+    if (!simd::CpuSupports(isa)) continue;
+    const std::vector<double> run = Run(m, isa);
+    REQUIRE(run.size() == scalar.size());
+    size_t first = run.size();
+    for (size_t i = 0; i < run.size() && first == run.size(); ++i)
+      if (std::memcmp(&run[i], &scalar[i], sizeof(double)) != 0) first = i;
+    INFO("first differing value " << first << " of " << run.size());
+    CHECK(first == run.size());
+  }
 }
