@@ -73,7 +73,9 @@ const char* DirectionName(int d);  // "x", "y", "z", "rx", "ry", "rz"
 // Linear beams go through the kernel (beam_kernel.h) four at a time, with
 // the instruction set of ws.kernels (simd/kernels.h, chosen when the
 // workspace was made); every choice gives the same numbers
-// (tests/engine/beam_batching_test.cc). Nonlinear beams follow, one by one.
+// (tests/engine/beam_batching_test.cc). Nonlinear beams follow, four at a
+// time through the same kernel's pose and loads, their hysteresis, hinges
+// and rupture checks lane by lane (nonlinear_beam_lanes.h).
 void ComputeBeamForces(const Model& model, const BodyStates& y, const Histories& base,
                        double dt, Histories& next, Workspace& ws,
                        Evaluation eval = Evaluation::kCommit);

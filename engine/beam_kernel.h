@@ -5,7 +5,8 @@
 //                E, the seven coordinates q and their rates (every beam);
 //   LinearLoadsT the linear incremental force g + K Δq, stiffness-
 //                proportional damping and the node loads (linear beams;
-//                nonlinear beams run their own update on a scalar pose).
+//                nonlinear beams pass their own force as g0 with Δq = 0,
+//                nonlinear_beam_lanes.h).
 // Plain structs, no Eigen: everything inlines into the batch loop, which
 // is what lets the compiler keep the four beams in vector registers.
 // The only branches that depend on data, the shortest-arc degenerate case

@@ -8,6 +8,7 @@
 
 #include "engine/beam.h"
 #include "engine/ground.h"
+#include "engine/nonlinear_beam.h"
 
 namespace openkrash::reference {
 namespace {
@@ -85,7 +86,22 @@ bool Covers(const Model& m, std::string* why) {
   return true;
 }
 
-LinearBeamResult LinearBeam(const Model& m, int b, const BodyStates& y, const BeamState& s0) {
+namespace {
+
+using Vec7 = Eigen::Matrix<double, 7, 1>;
+using Mat7 = Eigen::Matrix<double, 7, 7, Eigen::RowMajor>;
+
+// Where beam b is at kinematics y: the chord, the co-rotating frame E, the
+// seven coordinates q and their rates, and what the node loads need.
+struct BeamPose {
+  Vec3 r_i, r_j, ex, xm, r_v;
+  double L = 0, qs2 = 0, c1 = 0;
+  Mat3 R_WE;
+  Vec3 th_i, th_j;
+  BeamVec q, qd;
+};
+
+BeamPose PoseOf(const Model& m, int b, const BodyStates& y) {
   const int a = m.beam_mass_i[b], c = m.beam_mass_j[b];
   const BeamConstants bc = GetBeamConstants(m, b);
   const Mat3 Ra = y.q_WB[a].toRotationMatrix(), Rc = y.q_WB[c].toRotationMatrix();
@@ -133,40 +149,82 @@ LinearBeamResult LinearBeam(const Model& m, int b, const BodyStates& y, const Be
   const Vec3 dth_j = TangentInverse(th_j, R_WE.transpose() * (w_c - w_E), -1);
   for (int k = 0; k < 3; ++k) qd[1 + k] = dth_i[k], qd[4 + k] = dth_j[k];
 
+  BeamPose p;
+  p.r_i = r_i, p.r_j = r_j, p.ex = ex, p.xm = xm, p.r_v = r_v;
+  p.L = L, p.qs2 = qs2, p.c1 = c1;
+  p.R_WE = R_WE;
+  p.th_i = th_i, p.th_j = th_j;
+  p.q = q, p.qd = qd;
+  return p;
+}
+
+// The node loads of generalised forces g (elastic) and gd (damping) at pose p.
+struct BeamLoads {
+  Vec3 F_j, M_i, M_j;
+};
+
+BeamLoads LoadsOf(const BeamPose& p, const Vec7& gt) {
+  // Node loads by virtual work (docs/beams.md): end moments J⁻ᵀ(θ) g in
+  // ground axes, their sum S, and the frame's spin terms (σ = S·ex) so the
+  // loads' power is exactly g·q̇.
+  const Vec3 Mi = p.R_WE * TangentInverse(p.th_i, gt.segment<3>(1), +1);
+  const Vec3 Mj = p.R_WE * TangentInverse(p.th_j, gt.segment<3>(4), +1);
+  const Vec3 S = Mi + Mj;
+  const double sigma = S.dot(p.ex);
+  const Vec3 u = p.xm + p.ex;
+  const Vec3 twist = p.r_v.cross(u) / p.qs2;
+  const Vec3 spin_i = (0.5 * u + twist) / p.c1, spin_j = (0.5 * u - twist) / p.c1;
+  const Vec3 chord_spin = p.xm.cross(p.ex) / (p.c1 * p.L);
+  BeamLoads r;
+  r.F_j = -gt[0] * p.ex + S.cross(p.ex) / p.L - sigma * chord_spin;
+  r.M_j = p.r_j.cross(r.F_j) - (Mj - sigma * spin_j);
+  r.M_i = -p.r_i.cross(r.F_j) - (Mi - sigma * spin_i);
+  return r;
+}
+
+// The 7×7 stiffness on q of axial ka, torsion kt and the bending blocks
+// {a, b, c} about y (on θi_y, θj_y) and about z (docs/beams.md).
+Mat7 StiffnessOf(double ka, double kt, const double* ky, const double* kz) {
+  Mat7 K = Mat7::Zero();
+  K(0, 0) = ka;
+  K(1, 1) = K(4, 4) = kt;
+  K(1, 4) = K(4, 1) = -kt;
+  K(2, 2) = ky[0], K(2, 5) = K(5, 2) = ky[1], K(5, 5) = ky[2];
+  K(3, 3) = kz[0], K(3, 6) = K(6, 3) = kz[1], K(6, 6) = kz[2];
+  return K;
+}
+
+// Damping coefficient per generalised coordinate from the four per block.
+Vec7 DampingOf(const double* cd) {
+  Vec7 c;
+  c << cd[0], cd[1], cd[2], cd[3], cd[1], cd[2], cd[3];
+  return c;
+}
+
+}  // namespace
+
+LinearBeamResult LinearBeam(const Model& m, int b, const BodyStates& y, const BeamState& s0) {
+  const BeamConstants bc = GetBeamConstants(m, b);
+  const BeamPose p = PoseOf(m, b, y);
+  const BeamVec& q = p.q;
+  const BeamVec& qd = p.qd;
+
   // Elastic force, incremental (beam.h): g = g0 + K Δq with K the beam's
   // 7×7 stiffness (bending blocks condensed for its end fixity); damping
   // proportional to each block's stiffness, g_d = c K q̇ with c per block
   // (axial, torsion, bending about y, about z).
-  Eigen::Matrix<double, 7, 7, Eigen::RowMajor> K;
-  BeamStiffnessMatrix(m, b, K.data());
-  using Vec7 = Eigen::Matrix<double, 7, 1>;
+  const Mat7 K = StiffnessOf(bc.ka, bc.kt, bc.ky.data(), bc.kz.data());
   const Vec7 q_v = Eigen::Map<const Vec7>(q.data());
   const Vec7 q0 = Eigen::Map<const Vec7>(s0.q.data());
   const Vec7 g0 = Eigen::Map<const Vec7>(s0.g.data());
   const Vec7 qd_v = Eigen::Map<const Vec7>(qd.data());
   const Vec7 dq = q_v - q0;
   const Vec7 g = g0 + K * dq;
-  const auto& cd = bc.cd;
-  Vec7 c_of;
-  c_of << cd[0], cd[1], cd[2], cd[3], cd[1], cd[2], cd[3];
-  const Vec7 gd = c_of.cwiseProduct(K * qd_v);
+  const Vec7 gd = DampingOf(bc.cd.data()).cwiseProduct(K * qd_v);
   const Vec7 gt = g + gd;
-
-  // Node loads by virtual work (docs/beams.md): end moments J⁻ᵀ(θ) g in
-  // ground axes, their sum S, and the frame's spin terms (σ = S·ex) so the
-  // loads' power is exactly g·q̇.
-  const Vec3 Mi = R_WE * TangentInverse(th_i, gt.segment<3>(1), +1);
-  const Vec3 Mj = R_WE * TangentInverse(th_j, gt.segment<3>(4), +1);
-  const Vec3 S = Mi + Mj;
-  const double sigma = S.dot(ex);
-  const Vec3 u = xm + ex;
-  const Vec3 twist = r_v.cross(u) / qs2;
-  const Vec3 spin_i = (0.5 * u + twist) / c1, spin_j = (0.5 * u - twist) / c1;
-  const Vec3 chord_spin = xm.cross(ex) / (c1 * L);
+  const BeamLoads l = LoadsOf(p, gt);
   LinearBeamResult r;
-  r.F_j = -gt[0] * ex + S.cross(ex) / L - sigma * chord_spin;
-  r.M_j = r_j.cross(r.F_j) - (Mj - sigma * spin_j);
-  r.M_i = -r_i.cross(r.F_j) - (Mi - sigma * spin_i);
+  r.F_j = l.F_j, r.M_i = l.M_i, r.M_j = l.M_j;
 
   // History: the trapezoid on the work of g, the damping power, the peaks
   // of the total loads.
@@ -180,6 +238,38 @@ LinearBeamResult LinearBeam(const Model& m, int b, const BodyStates& y, const Be
   const double mi2 = gt[2] * gt[2] + gt[3] * gt[3], mj2 = gt[5] * gt[5] + gt[6] * gt[6];
   r.next.peak_moment2 = std::max(s0.peak_moment2, std::max(mi2, mj2));
   return r;
+}
+
+void NonlinearBeams(const Model& m, const BodyStates& y, const Histories& base, double dt,
+                    Histories& next, Workspace& ws) {
+  for (int b : m.beam_nonlinear_ids) {
+    if (nonlinear_beam::CarryRuptured(m, b, base, next, ws)) continue;
+    // Where the beam is: this file's own kinematics.
+    const BeamPose p = PoseOf(m, b, y);
+    // The Figure-6 update, governors, hinges and rupture: the engine's
+    // statement of the rules (beam.cc), shared.
+    const BeamConstants bc = GetBeamConstants(m, b);
+    beam_kernel::LinearInput<double> fixed, li;
+    fixed.ka = bc.ka, fixed.kt = bc.kt;
+    for (int k = 0; k < 3; ++k) fixed.ky[k] = bc.ky[k], fixed.kz[k] = bc.kz[k];
+    for (int k = 0; k < 4; ++k) fixed.cd[k] = bc.cd[k];
+    if (!nonlinear_beam::UpdateLane(m, b, fixed, p.q, p.L, base, next, ws, li)) continue;
+    // Its loads: the elastic force g the update found, damping c K_t q̇ on
+    // the tangent stiffness, node loads by virtual work, as for a linear beam.
+    const Mat7 Kt = StiffnessOf(li.ka, li.kt, li.ky, li.kz);
+    const Vec7 g = Eigen::Map<const Vec7>(li.g0);
+    const Vec7 qd_v = Eigen::Map<const Vec7>(p.qd.data());
+    const Vec7 gd = DampingOf(li.cd).cwiseProduct(Kt * qd_v);
+    const BeamLoads l = LoadsOf(p, g + gd);
+    const int a = m.beam_mass_i[b], c = m.beam_mass_j[b];
+    ws.force_W[c] += l.F_j;
+    ws.force_W[a] -= l.F_j;
+    ws.torque_W[c] += l.M_j;
+    ws.torque_W[a] += l.M_i;
+    BeamVec gv, gdv;
+    for (int k = 0; k < kBeamQ; ++k) gv[k] = g[k], gdv[k] = gd[k];
+    nonlinear_beam::BookLane(m, b, p.q, gv, gdv, p.L, gd.dot(qd_v), dt, base, next, ws);
+  }
 }
 
 void Accelerations(const Model& m, double t, const BodyStates& y, const Histories& base,
@@ -209,7 +299,7 @@ void Accelerations(const Model& m, double t, const BodyStates& y, const Historie
       SetBeamHistory(m, next, b, r.next);
     }
   }
-  ComputeNonlinearBeamForces(m, y, base, dt, next, ws);
+  NonlinearBeams(m, y, base, dt, next, ws);
   ComputeSpringForces(m, t, y, base.springs, dt, next.springs, ws);
 
   // Newton in ground axes, Euler in body axes (dynamics.h):

@@ -14,11 +14,14 @@
 // and t - Δt, rates, histories), so that both steps start from the same
 // numbers. What it covers: free and fixed masses, gravity, linear beams
 // (every end fixity, shear, stiffness-proportional damping) written here;
-// nonlinear (KR, hinge, rupture) beams and ground springs (crush, soil,
-// friction, struts) through the engine's own scalar functions
-// (ComputeNonlinearBeamForces, ComputeSpringForces), which have no lane
-// code: their physics is verified by their own tests against closed forms
-// and independent integrations. Not covered: prescribed motions and loads,
+// nonlinear (KR, hinge, rupture) beams with their kinematics, damping and
+// node loads written here too and only their Figure-6 update, governors,
+// hinges and rupture checks shared with the engine (nonlinear_beam.h: the
+// rules, one lane at a time; the engine's lane pass around them is what
+// this checks); ground springs (crush, soil, friction, struts) through the
+// engine's own scalar ComputeSpringForces, which has no lane code. The
+// shared rules are verified by their own tests against closed forms and
+// independent integrations. Not covered: prescribed motions and loads,
 // lift, aerodynamic surfaces, half models, the verlet integrator (Covers()
 // says why a model is outside).
 #include <string>
