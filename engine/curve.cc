@@ -418,6 +418,31 @@ double Curve::Slope(double d, int direction) const {
   return slope_[i];
 }
 
+double Curve::LoadAndSlope(double d, int direction, double* slope) const {
+  const size_t n = d_.size();
+  if (n == 0) {
+    *slope = 0.0;
+    return 0.0;
+  }
+  // upper_bound for the load (and the slope towards +d); lower_bound, for
+  // the slope towards -d, differs only by the breakpoints equal to d, which
+  // sit just before it.
+  const auto ub = std::upper_bound(d_.begin(), d_.end(), d);
+  auto it = ub;
+  if (direction < 0)
+    while (it != d_.begin() && *(it - 1) == d) --it;
+  if (it == d_.begin()) {
+    *slope = SlopeLow();
+  } else {
+    const size_t j = static_cast<size_t>(it - d_.begin()) - 1;
+    *slope = j >= n - 1 ? SlopeHigh() : slope_[j];
+  }
+  if (ub == d_.begin()) return f_[0] + SlopeLow() * (d - d_[0]);
+  const size_t i = static_cast<size_t>(ub - d_.begin()) - 1;
+  if (i == n - 1) return f_[n - 1] + SlopeHigh() * (d - d_[n - 1]);
+  return f_[i] + slope_[i] * (d - d_[i]);
+}
+
 double Curve::MaxSlopePositive() const {
   const size_t n = d_.size();
   if (n == 0) return 0.0;

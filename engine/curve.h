@@ -117,6 +117,10 @@ class Curve {
   // the segment to the right (motion towards +d), direction < 0 the one to
   // the left. Beyond the ends: the extrapolation slope (0 when held).
   double Slope(double d, int direction = +1) const;
+  // Load(d) and Slope(d, direction) from one search of the breakpoints
+  // (the hysteresis asks for both at every loading step): the same two
+  // numbers, bit for bit.
+  double LoadAndSlope(double d, int direction, double* slope) const;
   // Slope of the segment containing 0+.
   double InitialSlope() const { return Slope(0.0, +1); }
   // Largest slope of any segment (and extrapolation) with d >= 0.

@@ -61,8 +61,9 @@ double HystUpdate(const Curve& curve, double k, HystState& s, double d_new,
   if (curve.nonlinear_elastic() || s.mode == kHystNonlinearElastic) {
     s.mode = kHystNonlinearElastic;
     if (dir != 0) {
-      s.f = curve.Load(d_new);
-      s.kr = curve.Slope(d_new, dir) / k;
+      double slope;
+      s.f = curve.LoadAndSlope(d_new, dir, &slope);
+      s.kr = slope / k;
       CheckYield(curve, k, s, d_new, s.f, dir);
       s.d = d_new;
     }
@@ -81,8 +82,9 @@ double HystUpdate(const Curve& curve, double k, HystState& s, double d_new,
         continue;
       }
       const double u = d_new - s.s_pos;
-      s.f = curve.Load(u);
-      s.kr = curve.Slope(u, +1) / k;
+      double slope;
+      s.f = curve.LoadAndSlope(u, +1, &slope);
+      s.kr = slope / k;
       s.u_pos_max = std::max(s.u_pos_max, u);
       CheckYield(curve, k, s, u, s.f, +1);
       break;
@@ -93,8 +95,9 @@ double HystUpdate(const Curve& curve, double k, HystState& s, double d_new,
         continue;
       }
       const double u = d_new - s.s_neg;
-      s.f = curve.Load(u);
-      s.kr = curve.Slope(u, -1) / k;
+      double slope;
+      s.f = curve.LoadAndSlope(u, -1, &slope);
+      s.kr = slope / k;
       s.u_neg_min = std::min(s.u_neg_min, u);
       CheckYield(curve, k, s, u, s.f, -1);
       break;

@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 namespace openkrash {
@@ -328,3 +329,39 @@ TEST_CASE("a standard curve whose parameters are each in range but whose derived
 
 }  // namespace
 }  // namespace openkrash
+
+// The hysteresis reads load and slope with one search (LoadAndSlope); it
+// must give what Load and Slope give, bit for bit, everywhere: between
+// breakpoints, exactly on them (where the slope depends on the side of
+// motion), on a vertical step (two points at one deflection), at 0 and
+// beyond both ends, with the ends extrapolated or held.
+TEST_CASE("LoadAndSlope gives Load and Slope bit for bit", "[curve]") {
+  using openkrash::Curve;
+  using openkrash::CurvePoint;
+  const CurvePoint step[] = {{0.0, 0.0}, {0.01, 1000.0}, {0.02, 1200.0}, {0.02, 800.0},
+                             {0.05, 900.0}};
+  const CurvePoint both[] = {{-0.02, -500.0}, {-0.01, -400.0}, {0.0, 0.0}, {0.01, 1000.0}};
+  const CurvePoint one[] = {{0.01, 1000.0}};
+  std::vector<Curve> curves = {Curve::FromPointsAsGiven(step),
+                               Curve::FromPointsAsGiven(step, Curve::Extrapolation::kHoldLoad),
+                               Curve::FromPoints(both), Curve::FromPoints(one), Curve::Linear(3e5)};
+  int checked = 0;
+  for (const Curve& c : curves) {
+    std::vector<double> xs = {0.0, -0.0, 1e-9, -1e-9, 1.0, -1.0, 0.035, -0.035};
+    for (const CurvePoint& pt : step) xs.push_back(pt.d), xs.push_back(-pt.d);
+    for (const CurvePoint& pt : both) xs.push_back(pt.d), xs.push_back(-pt.d);
+    for (int k = 0; k <= 200; ++k) xs.push_back(-0.1 + 0.001 * k);
+    for (double x : xs) {
+      for (int dir : {+1, -1}) {
+        double slope = -7;
+        const double f = c.LoadAndSlope(x, dir, &slope);
+        const double f_ref = c.Load(x), s_ref = c.Slope(x, dir);
+        INFO("x " << x << " dir " << dir);
+        CHECK(std::memcmp(&f, &f_ref, sizeof f) == 0);
+        CHECK(std::memcmp(&slope, &s_ref, sizeof slope) == 0);
+        ++checked;
+      }
+    }
+  }
+  CHECK(checked == 5 * 2 * (8 + 10 + 8 + 201));
+}
