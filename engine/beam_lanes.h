@@ -46,16 +46,10 @@ template <class T>
 OPENKRASH_LANE_INLINE void LinearBlock(const Model& m, int k, int first, int count,
                                        const BodyStates& y, const LinearBeamBlock& s0, double dt,
                                        LinearBeamBlock& s1, Workspace& ws, bool commit) {
-  constexpr int W = lanes::Width<T>::value;
   const Model::BeamBlock& blk = m.beam_blocks[k];
-  LaneIO<T> io;
-  if constexpr (W == 1) io.l = first;
-  EndPointers<W> ends;
-  for (int l = 0; l < W; ++l) PointEnds(m, y, ws, l, blk.beam[first + l], ends);
   bk::PoseInput<T> in;
   bk::LinearInput<T> li;
-  GatherEnds(io, ends, in);
-  BlockConstants(io, blk, in, li);
+  const LaneIO<T> io = GatherBlock(m, blk, first, y, ws, in, li);
   for (int c = 0; c < kBeamQ; ++c) li.q0[c] = io.Load(s0.q[c]), li.g0[c] = io.Load(s0.g[c]);
   bk::Pose<T> p;
   bk::BeamPoseT(in, p);

@@ -53,14 +53,9 @@ OPENKRASH_LANE_INLINE void NonlinearBlock(const Model& m, int k, int first, int 
                                           Histories& h1, Workspace& ws) {
   constexpr int W = lanes::Width<T>::value;
   const Model::BeamBlock& blk = m.beam_nl_blocks[k];
-  LaneIO<T> io;
-  if constexpr (W == 1) io.l = first;
-  EndPointers<W> ends;
-  for (int l = 0; l < W; ++l) PointEnds(m, y, ws, l, blk.beam[first + l], ends);
   bk::PoseInput<T> in;
   bk::LinearInput<T> li;
-  GatherEnds(io, ends, in);
-  BlockConstants(io, blk, in, li);
+  GatherBlock(m, blk, first, y, ws, in, li);
   bk::Pose<T> p;
   bk::BeamPoseT(in, p);
   // Each lane's data-dependent update, on its own numbers.

@@ -112,6 +112,22 @@ OPENKRASH_LANE_INLINE void BlockConstants(const LaneIO<T>& io, const Model::Beam
   for (int k = 0; k < 4; ++k) li.cd[k] = io.Block(c[kBlockCd + k]);
 }
 
+// Lanes [first, first + W) of block blk (W = 4 for D4, 1 for double): the
+// end masses' data and the beams' constants into the kernel's inputs. The
+// returned LaneIO reads and writes the block's per-lane histories.
+template <class T>
+OPENKRASH_LANE_INLINE LaneIO<T> GatherBlock(const Model& m, const Model::BeamBlock& blk, int first,
+                                            const BodyStates& y, const Workspace& ws,
+                                            bk::PoseInput<T>& in, bk::LinearInput<T>& li) {
+  constexpr int W = lanes::Width<T>::value;
+  LaneIO<T> io;
+  if constexpr (W == 1) io.l = first;
+  EndPointers<W> ends;
+  for (int l = 0; l < W; ++l) PointEnds(m, y, ws, l, blk.beam[first + l], ends);
+  GatherEnds(io, ends, in);
+  BlockConstants(io, blk, in, li);
+  return io;
+}
 
 }  // namespace openkrash::beam_lanes
 
