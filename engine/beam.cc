@@ -321,6 +321,9 @@ void ComputeNonlinearBeamForces(const Model& m, const BodyStates& y, const Histo
                                 double dt, Histories& next, Workspace& ws) {
   // Four at a time through the lanes of the workspace's kernel table
   // (nonlinear_beam_lanes.h), their data-dependent update lane by lane.
+  // A model without nonlinear beams skips the call (and the pass's large
+  // stack frame) altogether.
+  if (m.beam_nl_blocks.empty()) return;
   ws.kernels->nonlinear_beams(m, y, base, dt, next, ws);
 }
 
