@@ -367,3 +367,75 @@ TEST_CASE("a beam's constants are stored once, condensed for its end fixity", "[
   CHECK(K[5 * 7 + 5] == 0);
   CHECK(K[0] == b.ka);
 }
+
+// The nonlinear beam pass (KR curves, hinges) in two unit systems: four
+// cantilevers (one full block of the lane pass) swung hard enough that
+// their KR curves soften and hinges form, in SI and in in-lbf-s. A KR
+// table's deflection axis is a length for z and an angle for ry, so each
+// direction gets its own table, scaled as its direction is. z goes
+// nonlinear first and governs the (z, θy) block, so it is z's table and
+// the hinge moments that shape the answer: the test fails with z's table
+// or the hinge moments left unscaled (checked).
+TEST_CASE("KR beams with hinges in SI and in-lbf-s give the same physical answer",
+          "[units][nonlinear]") {
+  auto build = [](bool imperial) {
+    const double m_to = imperial ? 1 / 0.0254 : 1.0;
+    const double kg_to = imperial ? 1 / (0.45359237 * 9.80665 / 0.0254) : 1.0;
+    const double N_to = imperial ? 1 / (0.45359237 * 9.80665) : 1.0;
+    const double Pa_to = N_to / (m_to * m_to);
+    ModelSpec s = Spec(0.03, 1e-5, "krash", imperial ? 9.80665 / 0.0254 : 9.80665);
+    s.units = imperial ? "in-lbf-s" : "SI";
+    MassSpec root = Mass("root", 1 * kg_to, {0, 0, 0});
+    root.fixed = true;
+    s.masses.push_back(root);
+    const double kgm2 = kg_to * m_to * m_to;
+    s.curves.push_back({"kr_z", "kr", {{0.0, 1.0}, {2e-4 * m_to, 1.0}, {2e-3 * m_to, 0.3}}, {}, "", "", "/curves/kr_z"});
+    s.curves.push_back({"kr_ry", "kr", {{0.0, 1.0}, {2e-4, 1.0}, {2e-3, 0.3}}, {}, "", "", "/curves/kr_ry"});
+    Section sec;
+    sec.E *= Pa_to;
+    sec.G *= Pa_to;
+    sec.A *= m_to * m_to;
+    sec.Iy *= std::pow(m_to, 4);
+    sec.Iz *= std::pow(m_to, 4);
+    sec.J *= std::pow(m_to, 4);
+    for (int i = 0; i < 4; ++i) {
+      const std::string tip = "tip" + std::to_string(i);
+      s.masses.push_back(Mass(tip, (1.5 + 0.2 * i) * kg_to, {0.8 * m_to, 0.3 * i * m_to, 0},
+                              {0.01 * kgm2, 0.01 * kgm2, 0.01 * kgm2}));
+      BeamSpec b = Beam("arm" + std::to_string(i), "root", tip, sec, "fixed-fixed", 0.05);
+      b.kr = {{"z", "kr_z"}, {"ry", "kr_ry"}};
+      b.hinges.push_back({"i", "y", (30.0 + 5 * i) * N_to * m_to, b.path + "/hinges/0"});
+      s.beams.push_back(b);
+    }
+    s.initial.velocity = {0, 0, 2.0 * m_to};
+    return Compile(s);
+  };
+  const Model si = build(false), us = build(true);
+  REQUIRE(si.beam_nl_blocks.size() == 1);
+  REQUIRE(si.beam_nl_blocks[0].n == 4);
+  Simulation a(si), b(us);
+  double kr_min = 1;
+  bool hinged = false;
+  RunSteps(a, [&](Simulation& sm) {
+    for (int k = 0; k < 4; ++k) {
+      kr_min = std::min(kr_min, sm.workspace().beam_kr[k][2]);
+      hinged = hinged || sm.state().h.beams_nl[k].hinge[0][0];
+    }
+  });
+  RunSteps(b, [](Simulation&) {});
+  // The run is nonlinear: a curve softened and a hinge formed.
+  CHECK(kr_min < 0.5);
+  CHECK(hinged);
+  for (int i = 1; i <= 4; ++i) {
+    const Vec3 pa = a.state().y.p_W[i];
+    const Vec3 pb = b.state().y.p_W[i] * 0.0254;
+    INFO("tip " << i);
+    // Same equations in scaled units: equal to round-off (the scalings are
+    // not powers of two, so each operation rounds differently; 1e-9 of the
+    // position leaves room for ~3,000 steps of it).
+    CHECK((pa - pb).norm() < 1e-9 * pa.norm());
+  }
+  const double se_si = GetBeamHistory(si, a.state().h, 0).strain_work;
+  const double se_us = GetBeamHistory(us, b.state().h, 0).strain_work * 0.45359237 * 9.80665 * 0.0254;
+  CHECK(se_si == Approx(se_us).epsilon(1e-8));
+}
