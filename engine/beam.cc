@@ -47,7 +47,8 @@ void NonlinearUpdate(const Model& m, int b, const beam_kernel::LinearInput<doubl
     if (curve[d] < 0) continue;
     double kr_t = 1.0;
     const double f_old = s0.hyst[d].f;
-    const double f_new = HystUpdate(m.curves[curve[d]], kdir[d], s1.hyst[d], d1[d], &kr_t);
+    const double f_new = HystUpdate(m.curves[curve[d]], kdir[d], s1.hyst[d], d1[d], &kr_t,
+                                    &ws.beam_curve_hint[b][d]);
     const double dd = d1[d] - d0[d];
     secant[d] = std::abs(dd) > 1e-300 ? (f_new - f_old) / (kdir[d] * dd) : kr_t;
     kr_out[d] = kr_t;

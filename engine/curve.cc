@@ -418,7 +418,7 @@ double Curve::Slope(double d, int direction) const {
   return slope_[i];
 }
 
-double Curve::LoadAndSlope(double d, int direction, double* slope) const {
+double Curve::LoadAndSlope(double d, int direction, double* slope, int* hint) const {
   const size_t n = d_.size();
   if (n == 0) {
     *slope = 0.0;
@@ -426,8 +426,18 @@ double Curve::LoadAndSlope(double d, int direction, double* slope) const {
   }
   // upper_bound for the load (and the slope towards +d); lower_bound, for
   // the slope towards -d, differs only by the breakpoints equal to d, which
-  // sit just before it.
-  const auto ub = std::upper_bound(d_.begin(), d_.end(), d);
+  // sit just before it. The hint h is upper_bound's index when d_[h-1] <= d
+  // < d_[h] (the ends open): the breakpoints are sorted, so that index is
+  // the only one with the property.
+  auto ub = d_.end();
+  const long h = hint ? *hint : -1;
+  if (h >= 0 && h <= static_cast<long>(n) && (h == 0 || d_[h - 1] <= d) &&
+      (h == static_cast<long>(n) || d < d_[h])) {
+    ub = d_.begin() + h;
+  } else {
+    ub = std::upper_bound(d_.begin(), d_.end(), d);
+  }
+  if (hint) *hint = static_cast<int>(ub - d_.begin());
   auto it = ub;
   if (direction < 0)
     while (it != d_.begin() && *(it - 1) == d) --it;

@@ -119,8 +119,11 @@ class Curve {
   double Slope(double d, int direction = +1) const;
   // Load(d) and Slope(d, direction) from one search of the breakpoints
   // (the hysteresis asks for both at every loading step): the same two
-  // numbers, bit for bit.
-  double LoadAndSlope(double d, int direction, double* slope) const;
+  // numbers, bit for bit. `hint` (may be null) caches where the last call
+  // found d; a caller that moves in small steps passes the same int every
+  // time and the search is two comparisons. Any value of *hint gives the
+  // same result (it is checked, then replaced).
+  double LoadAndSlope(double d, int direction, double* slope, int* hint = nullptr) const;
   // Slope of the segment containing 0+.
   double InitialSlope() const { return Slope(0.0, +1); }
   // Largest slope of any segment (and extrapolation) with d >= 0.

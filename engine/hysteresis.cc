@@ -56,13 +56,13 @@ void HystInit(HystState& s, double d0, double f0) {
 }
 
 double HystUpdate(const Curve& curve, double k, HystState& s, double d_new,
-                  double* kr_out) {
+                  double* kr_out, int* hint) {
   const int dir = (d_new > s.d) - (d_new < s.d);
   if (curve.nonlinear_elastic() || s.mode == kHystNonlinearElastic) {
     s.mode = kHystNonlinearElastic;
     if (dir != 0) {
       double slope;
-      s.f = curve.LoadAndSlope(d_new, dir, &slope);
+      s.f = curve.LoadAndSlope(d_new, dir, &slope, hint);
       s.kr = slope / k;
       CheckYield(curve, k, s, d_new, s.f, dir);
       s.d = d_new;
@@ -83,7 +83,7 @@ double HystUpdate(const Curve& curve, double k, HystState& s, double d_new,
       }
       const double u = d_new - s.s_pos;
       double slope;
-      s.f = curve.LoadAndSlope(u, +1, &slope);
+      s.f = curve.LoadAndSlope(u, +1, &slope, hint);
       s.kr = slope / k;
       s.u_pos_max = std::max(s.u_pos_max, u);
       CheckYield(curve, k, s, u, s.f, +1);
@@ -96,7 +96,7 @@ double HystUpdate(const Curve& curve, double k, HystState& s, double d_new,
       }
       const double u = d_new - s.s_neg;
       double slope;
-      s.f = curve.LoadAndSlope(u, -1, &slope);
+      s.f = curve.LoadAndSlope(u, -1, &slope, hint);
       s.kr = slope / k;
       s.u_neg_min = std::min(s.u_neg_min, u);
       CheckYield(curve, k, s, u, s.f, -1);

@@ -81,8 +81,11 @@ void HystInit(HystState& s, double d0 = 0.0, double f0 = 0.0);
 // Moves the direction to d_new along the path from s.d (monotone within the
 // call) and returns the new load; *kr_out (may be null) gets the tangent KR.
 // k_elastic > 0. No allocation.
+// segment_hint (may be null): the caller's cache of where on the curve the
+// direction was (Curve::LoadAndSlope); it makes the lookup cheaper and
+// never changes the result.
 double HystUpdate(const Curve& curve, double k_elastic, HystState& s,
-                  double d_new, double* kr_out);
+                  double d_new, double* kr_out, int* segment_hint = nullptr);
 
 // True once the direction has left its initial elastic range (see top); used
 // for the coupled-pair rule (z, θy), (y, θz).

@@ -104,6 +104,7 @@ Workspace MakeWorkspace(const Model& m, const simd::Kernels& kernels) {
   ws.beam_kr.assign(m.nbeam, {1, 1, 1, 1, 1, 1});
   ws.beam_perm_set.assign(m.nbeam, {});
   ws.beam_branch.assign(m.nbeam, {});
+  ws.beam_curve_hint.assign(m.nbeam, {});
   return ws;
 }
 

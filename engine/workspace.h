@@ -56,6 +56,9 @@ struct Workspace {
   std::vector<std::array<double, 6>> beam_kr;         // KR per direction x,y,z,θx,θy,θz
   std::vector<std::array<double, 6>> beam_perm_set;   // permanent set per direction
   std::vector<std::array<int, 6>> beam_branch;        // hysteresis mode per direction
+  // Per beam and direction: where its curve was last read (a search hint,
+  // Curve::LoadAndSlope; no result depends on it, so it is not State).
+  std::vector<std::array<int, 6>> beam_curve_hint;
   double external_power = 0;
   double time = 0;  // of the evaluation in progress
 };

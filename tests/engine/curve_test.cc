@@ -365,3 +365,39 @@ TEST_CASE("LoadAndSlope gives Load and Slope bit for bit", "[curve]") {
   }
   CHECK(checked == 5 * 2 * (8 + 10 + 8 + 201));
 }
+
+// The search hint never changes a result: a random walk over a curve with
+// a vertical step, small steps and jumps, both directions, the hint kept
+// between calls and, on every tenth call, replaced by a value that is
+// wrong or out of range.
+TEST_CASE("LoadAndSlope with a hint gives what it gives without", "[curve]") {
+  using openkrash::Curve;
+  using openkrash::CurvePoint;
+  const CurvePoint step[] = {{0.0, 0.0}, {0.01, 1000.0}, {0.02, 1200.0}, {0.02, 800.0},
+                             {0.05, 900.0}};
+  const Curve c = Curve::FromPointsAsGiven(step);
+  uint64_t seed = 99;
+  auto uniform = [&] {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(seed >> 11) * 0x1.0p-53;
+  };
+  int hint = -7, hits = 0;
+  double d = 0.0;
+  const int bad[] = {-7, 1000, 2147483647, -2147483647, 3, 0};
+  for (int i = 0; i < 20000; ++i) {
+    d += uniform() < 0.05 ? 0.2 * (uniform() - 0.5) : 0.002 * (uniform() - 0.5);
+    if (uniform() < 0.02) d = 0.02;  // exactly on the vertical step
+    if (i % 10 == 9) hint = bad[(i / 10) % 6];
+    const int dir = uniform() < 0.5 ? +1 : -1;
+    const int before = hint;
+    double s1 = 0, s2 = 0;
+    const double f1 = c.LoadAndSlope(d, dir, &s1, &hint);
+    const double f2 = c.LoadAndSlope(d, dir, &s2);
+    hits += before == hint;
+    INFO("step " << i << " d " << d << " hint " << before);
+    REQUIRE(std::memcmp(&f1, &f2, sizeof f1) == 0);
+    REQUIRE(std::memcmp(&s1, &s2, sizeof s1) == 0);
+  }
+  // Mostly small steps: the hint was mostly right.
+  CHECK(hits > 10000);
+}
