@@ -201,26 +201,48 @@ TEST_CASE("an undamped linear frame holds its energy with both integrators", "[b
   }
 }
 
-TEST_CASE("the same cantilever in SI and in-lbf-s gives the same physical answer", "[units]") {
-  auto build = [](bool imperial) {
-    const double m_to = imperial ? 1 / 0.0254 : 1.0;                          // length
-    const double kg_to = imperial ? 1 / (0.45359237 * 9.80665 / 0.0254) : 1.0;  // mass
-    const double N_to = imperial ? 1 / (0.45359237 * 9.80665) : 1.0;           // force
-    const double Pa_to = N_to / (m_to * m_to);
-    ModelSpec s = Spec(0.05, 2e-5, "krash", imperial ? 9.80665 / 0.0254 : 9.80665);
+namespace {
+
+// SI or in-lbf-s: what one SI unit of each quantity is in the model's
+// units, and a model of the right units, gravity on, with a fixed root mass.
+struct UnitScales {
+  bool imperial;
+  double m_to, kg_to, N_to, Pa_to;
+  explicit UnitScales(bool imp)
+      : imperial(imp),
+        m_to(imp ? 1 / 0.0254 : 1.0),                          // length
+        kg_to(imp ? 1 / (0.45359237 * 9.80665 / 0.0254) : 1.0),  // mass
+        N_to(imp ? 1 / (0.45359237 * 9.80665) : 1.0),            // force
+        Pa_to(N_to / (m_to * m_to)) {}
+  double kgm2() const { return kg_to * m_to * m_to; }
+  ModelSpec RootedSpec(double t_end, double dt) const {
+    ModelSpec s = Spec(t_end, dt, "krash", imperial ? 9.80665 / 0.0254 : 9.80665);
     s.units = imperial ? "in-lbf-s" : "SI";
     MassSpec root = Mass("root", 1 * kg_to, {0, 0, 0});
     root.fixed = true;
     s.masses.push_back(root);
-    const double kgm2 = kg_to * m_to * m_to;
-    s.masses.push_back(Mass("tip", 2 * kg_to, {0.8 * m_to, 0, 0}, {0.01 * kgm2, 0.01 * kgm2, 0.01 * kgm2}));
-    Section sec;
+    return s;
+  }
+  Section Scaled(Section sec) const {
     sec.E *= Pa_to;
     sec.G *= Pa_to;
     sec.A *= m_to * m_to;
     sec.Iy *= std::pow(m_to, 4);
     sec.Iz *= std::pow(m_to, 4);
     sec.J *= std::pow(m_to, 4);
+    return sec;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("the same cantilever in SI and in-lbf-s gives the same physical answer", "[units]") {
+  auto build = [](bool imperial) {
+    const UnitScales u(imperial);
+    const double m_to = u.m_to, kg_to = u.kg_to, kgm2 = u.kgm2();
+    ModelSpec s = u.RootedSpec(0.05, 2e-5);
+    s.masses.push_back(Mass("tip", 2 * kg_to, {0.8 * m_to, 0, 0}, {0.01 * kgm2, 0.01 * kgm2, 0.01 * kgm2}));
+    const Section sec = u.Scaled(Section{});
     s.beams.push_back(Beam("arm", "root", "tip", sec, "fixed-fixed", 0.05));
     s.initial.velocity = {0, 0.3 * m_to, 0};
     return Compile(s);
@@ -379,25 +401,12 @@ TEST_CASE("a beam's constants are stored once, condensed for its end fixity", "[
 TEST_CASE("KR beams with hinges in SI and in-lbf-s give the same physical answer",
           "[units][nonlinear]") {
   auto build = [](bool imperial) {
-    const double m_to = imperial ? 1 / 0.0254 : 1.0;
-    const double kg_to = imperial ? 1 / (0.45359237 * 9.80665 / 0.0254) : 1.0;
-    const double N_to = imperial ? 1 / (0.45359237 * 9.80665) : 1.0;
-    const double Pa_to = N_to / (m_to * m_to);
-    ModelSpec s = Spec(0.03, 1e-5, "krash", imperial ? 9.80665 / 0.0254 : 9.80665);
-    s.units = imperial ? "in-lbf-s" : "SI";
-    MassSpec root = Mass("root", 1 * kg_to, {0, 0, 0});
-    root.fixed = true;
-    s.masses.push_back(root);
-    const double kgm2 = kg_to * m_to * m_to;
+    const UnitScales u(imperial);
+    const double m_to = u.m_to, kg_to = u.kg_to, N_to = u.N_to, kgm2 = u.kgm2();
+    ModelSpec s = u.RootedSpec(0.03, 1e-5);
     s.curves.push_back({"kr_z", "kr", {{0.0, 1.0}, {2e-4 * m_to, 1.0}, {2e-3 * m_to, 0.3}}, {}, "", "", "/curves/kr_z"});
     s.curves.push_back({"kr_ry", "kr", {{0.0, 1.0}, {2e-4, 1.0}, {2e-3, 0.3}}, {}, "", "", "/curves/kr_ry"});
-    Section sec;
-    sec.E *= Pa_to;
-    sec.G *= Pa_to;
-    sec.A *= m_to * m_to;
-    sec.Iy *= std::pow(m_to, 4);
-    sec.Iz *= std::pow(m_to, 4);
-    sec.J *= std::pow(m_to, 4);
+    const Section sec = u.Scaled(Section{});
     for (int i = 0; i < 4; ++i) {
       const std::string tip = "tip" + std::to_string(i);
       s.masses.push_back(Mass(tip, (1.5 + 0.2 * i) * kg_to, {0.8 * m_to, 0.3 * i * m_to, 0},
