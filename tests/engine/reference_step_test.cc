@@ -80,6 +80,14 @@ ModelSpec RandomModel(unsigned seed) {
     const std::string to = (k % 3 ? "m" : "n") + std::to_string(j);
     BeamSpec b = Beam("b" + std::to_string(k), from, to, sec, ends[rng() % 4], 0.02 * (1 + u(rng)));
     if (k % 3 == 2) b.kr = {{"x", "kr_x"}, {"ry", "kr_ry"}};
+    // Plastic hinges that the motion reaches, and deflection limits that
+    // rupture a beam part way (its block then goes one beam at a time).
+    if (k % 4 == 1) b.hinges.push_back({"both", "both", 1.0, b.path + "/hinges/0"});
+    if (k % 7 == 5) {
+      RuptureSpec r;
+      r.limits = {{"x", 2e-5}};
+      b.rupture = r;
+    }
     s.beams.push_back(b);
   }
   // Crush springs under the masses, their tips 2 mm into the ground: in
@@ -157,6 +165,7 @@ void Compare(const Model& m, const State& fast, const State& ref, Comparison& c)
 
 TEST_CASE("the fast step matches the plain reference step to round-off on random models",
           "[reference]") {
+  long hinges = 0, ruptures = 0;  // beam-steps with a hinge active, ruptured
   for (unsigned seed = 1; seed <= 6; ++seed) {
     INFO("seed " << seed);
     const Model m = Compile(RandomModel(seed));
@@ -177,6 +186,11 @@ TEST_CASE("the fast step matches the plain reference step to round-off on random
       for (const SpringState& sp : sim.state().h.springs) contact |= sp.in_contact && sp.force > 0;
       for (int b : m.beam_nonlinear_ids)
         for (double kr : sim.workspace().beam_kr[b]) softened |= kr < 0.99;
+      for (size_t sl = 0; sl < sim.state().h.beams_nl.size(); ++sl) {
+        const BeamNonlinearState& nl = sim.state().h.beams_nl[sl];
+        hinges += nl.hinge[0][0] + nl.hinge[0][1] + nl.hinge[1][0] + nl.hinge[1][1];
+        ruptures += sim.state().h.beams[sl].ruptured;
+      }
     }
     // The runs exercise what the comparison is for.
     CHECK(contact);
@@ -188,6 +202,10 @@ TEST_CASE("the fast step matches the plain reference step to round-off on random
                  << c.beam_g.value() << ", springs " << c.spring_force.value() << ")");
     CHECK(c.Worst() < kTol);
   }
+  // Hinges formed and beams ruptured somewhere in the six runs.
+  INFO("hinge-steps " << hinges << ", ruptured beam-steps " << ruptures);
+  CHECK(hinges > 0);
+  CHECK(ruptures > 0);
 }
 
 TEST_CASE("the reference step says what it does not cover", "[reference]") {
