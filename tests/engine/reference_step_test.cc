@@ -2,7 +2,8 @@
 // passes of engine/simd/) against the plain reference step
 // (engine/reference/reference_step.h) on random models: masses with full
 // inertia tensors, one fixed, linear beams of every end fixity with shear
-// and damping, KR beams, and crush springs in sliding ground contact, under
+// and damping, KR beams, plastic hinges that form, beams that rupture part
+// way, and crush springs in sliding ground contact, under
 // gravity. Every step starts both from the fast step's state and compares
 // what each computes.
 //
