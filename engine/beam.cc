@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <type_traits>
 
 #include "engine/beam_kernel.h"
 #include "engine/beam_lanes.h"
@@ -156,30 +155,6 @@ bool CheckRupture(const Model& m, int b, const BeamVec& q, const BeamVec& g, dou
 
 // The per-lane pieces of the nonlinear pass (nonlinear_beam_lanes.h).
 namespace nonlinear_beam {
-namespace {
-
-// dst = src for a plain struct of a few hundred bytes, as 16-byte moves.
-// A plain assignment of BeamNonlinearState (~600 bytes) compiles to
-// `rep movsq`, whose start-up alone was a tenth of a KR beam's step
-// (bench/RESULTS.md, issue 21); the unrolled moves copy the same bytes.
-template <class T>
-inline void CopyPlain(T& dst, const T& src) {
-  static_assert(std::is_trivially_copyable_v<T>);
-  constexpr size_t n = sizeof(T);
-  auto* d = reinterpret_cast<unsigned char*>(&dst);
-  const auto* s = reinterpret_cast<const unsigned char*>(&src);
-#pragma GCC unroll 64
-  for (size_t i = 0; i + 16 <= n; i += 16) {
-    unsigned char v[16];
-    __builtin_memcpy(v, s + i, 16);
-    __builtin_memcpy(d + i, v, 16);
-  }
-  constexpr size_t tail = n % 16;
-  if constexpr (tail != 0) __builtin_memcpy(d + n - tail, s + n - tail, tail);
-}
-
-}  // namespace
-
 namespace bk = beam_kernel;
 
 bool CarryRuptured(const Model& m, int b, const Histories& base, Histories& next,
@@ -200,8 +175,8 @@ bool UpdateLane(const Model& m, int b, const bk::LinearInput<double>& fixed, con
   BeamState& s1 = next.beams[slot];
   const BeamNonlinearState& n0 = base.beams_nl[slot];
   BeamNonlinearState& n1 = next.beams_nl[slot];
-  CopyPlain(s1, s0);
-  CopyPlain(n1, n0);
+  s1 = s0;
+  n1 = n0;
   BeamVec dq;
   for (int k = 0; k < kBeamQ; ++k) dq[k] = q[k] - s0.q[k];
   BeamVec g = s0.g;
@@ -233,22 +208,21 @@ bool UpdateLane(const Model& m, int b, const bk::LinearInput<double>& fixed, con
   li.cd[2] = cd[2] * (dkr ? std::max(0.0, kr_block[0]) : 1.0);
   li.cd[3] = cd[3] * (dkr ? std::max(0.0, kr_block[1]) : 1.0);
   // The kernel's elastic increment is K Δq; the nonlinear g is already
-  // known, so feed it as g0 with Δq = 0 (q0 = q); BookLane adds Δq's work.
+  // known, so feed it as g0 with Δq = 0 (q0 = q), and book Δq's work here.
   for (int k = 0; k < kBeamQ; ++k) li.q0[k] = q[k], li.g0[k] = g[k];
-  return true;
-}
-
-void BookLane(const Model& m, int b, const BeamVec& q, const BeamVec& g, const BeamVec& gd,
-              double L, double P, double dt, const Histories& base, Histories& next,
-              Workspace& ws) {
-  const int slot = m.beam_nl_slot[b];
-  const BeamState& s0 = base.beams[slot];
-  BeamState& s1 = next.beams[slot];
   double dW = 0;
-  for (int k = 0; k < kBeamQ; ++k) dW += 0.5 * (s0.g[k] + g[k]) * (q[k] - s0.q[k]);
+  for (int k = 0; k < kBeamQ; ++k) dW += 0.5 * (s0.g[k] + g[k]) * dq[k];
   s1.q = q;
   s1.g = g;
   s1.strain_work = s0.strain_work + dW;
+  return true;
+}
+
+void BookLane(const Model& m, int b, const BeamVec& g, const BeamVec& gd, double L, double P,
+              double dt, const Histories& base, Histories& next, Workspace& ws) {
+  const int slot = m.beam_nl_slot[b];
+  const BeamState& s0 = base.beams[slot];
+  BeamState& s1 = next.beams[slot];
   s1.damping_work = s0.damping_work + 0.5 * (s0.damping_power + P) * dt;
   s1.damping_power = P;
   BeamVec& gt = ws.beam_g_total[b];

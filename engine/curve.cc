@@ -397,25 +397,14 @@ double Curve::SlopeHigh() const {
 }
 
 double Curve::Load(double d) const {
-  const size_t n = d_.size();
-  if (n == 0) return 0.0;
-  // i: last breakpoint with d_[i] <= d (right-continuous at vertical steps).
-  const auto it = std::upper_bound(d_.begin(), d_.end(), d);
-  if (it == d_.begin()) return f_[0] + SlopeLow() * (d - d_[0]);
-  const size_t i = static_cast<size_t>(it - d_.begin()) - 1;
-  if (i == n - 1) return f_[n - 1] + SlopeHigh() * (d - d_[n - 1]);
-  return f_[i] + slope_[i] * (d - d_[i]);
+  double slope;
+  return LoadAndSlope(d, +1, &slope);
 }
 
 double Curve::Slope(double d, int direction) const {
-  const size_t n = d_.size();
-  if (n == 0) return 0.0;
-  const auto it = direction >= 0 ? std::upper_bound(d_.begin(), d_.end(), d)
-                                 : std::lower_bound(d_.begin(), d_.end(), d);
-  if (it == d_.begin()) return SlopeLow();
-  const size_t i = static_cast<size_t>(it - d_.begin()) - 1;
-  if (i >= n - 1) return SlopeHigh();
-  return slope_[i];
+  double slope;
+  LoadAndSlope(d, direction, &slope);
+  return slope;
 }
 
 double Curve::LoadAndSlope(double d, int direction, double* slope, int* hint) const {
@@ -424,9 +413,10 @@ double Curve::LoadAndSlope(double d, int direction, double* slope, int* hint) co
     *slope = 0.0;
     return 0.0;
   }
-  // upper_bound for the load (and the slope towards +d); lower_bound, for
-  // the slope towards -d, differs only by the breakpoints equal to d, which
-  // sit just before it. The hint h is upper_bound's index when d_[h-1] <= d
+  // The load takes the last breakpoint with d_[i] <= d, upper_bound's
+  // index less one (right-continuous at vertical steps), as does the slope
+  // towards +d; the slope towards -d takes lower_bound's, which differs only
+  // by the breakpoints equal to d, just before it. The hint h is upper_bound's index when d_[h-1] <= d
   // < d_[h] (the ends open): the breakpoints are sorted, so that index is
   // the only one with the property.
   auto ub = d_.end();

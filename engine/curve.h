@@ -118,8 +118,8 @@ class Curve {
   // the left. Beyond the ends: the extrapolation slope (0 when held).
   double Slope(double d, int direction = +1) const;
   // Load(d) and Slope(d, direction) from one search of the breakpoints
-  // (the hysteresis asks for both at every loading step): the same two
-  // numbers, bit for bit. `hint` (may be null) caches where the last call
+  // (the hysteresis asks for both at every loading step; Load and Slope
+  // are this with the other number dropped). `hint` (may be null) caches where the last call
   // found d; a caller that moves in small steps passes the same int every
   // time and the search is two comparisons. Any value of *hint gives the
   // same result (it is checked, then replaced).

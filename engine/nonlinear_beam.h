@@ -22,7 +22,8 @@ bool CarryRuptured(const Model& model, int beam, const Histories& base, Historie
 // set, branch), then the rupture checks. `fixed` is the beam's stiffness
 // and damping from its block (ka, kt, the bending blocks condensed for the
 // end fixity, cd). Returns false when the beam ruptured now (its histories
-// and outputs are written; it carries nothing). Otherwise fills `loads`
+// and outputs are written; it carries nothing). Otherwise books q, g and
+// the strain work in `next` and fills `loads`
 // for the kernel's load evaluation (LinearLoadsT): the tangent bending
 // blocks, the damping coefficients (scaled by KR when the beam says so),
 // and the known elastic force as g0 with q0 = q, so the kernel adds no
@@ -31,12 +32,11 @@ bool UpdateLane(const Model& model, int beam, const beam_kernel::LinearInput<dou
                 const BeamVec& q, double L, const Histories& base, Histories& next,
                 Workspace& ws, beam_kernel::LinearInput<double>& loads);
 
-// Books an intact beam's step: q, g, strain work ½(g0 + g)·Δq, damping
-// work and power P, peaks, and the per-beam outputs (total force g + gd,
-// length L).
-void BookLane(const Model& model, int beam, const BeamVec& q, const BeamVec& g, const BeamVec& gd,
-              double L, double P, double dt, const Histories& base, Histories& next,
-              Workspace& ws);
+// Books the rest of an intact beam's step (UpdateLane booked q, g and the
+// strain work ½(g0 + g)·Δq): damping work and power P, peaks, and the
+// per-beam outputs (total force g + gd, length L).
+void BookLane(const Model& model, int beam, const BeamVec& g, const BeamVec& gd, double L,
+              double P, double dt, const Histories& base, Histories& next, Workspace& ws);
 
 // Lane l of nonlinear block k on its own (NonlinearBlock<double>), intact
 // at the start of the step. Out of line on purpose: it is baseline code

@@ -92,8 +92,7 @@ OPENKRASH_LANE_INLINE void NonlinearBlock(const Model& m, int k, int first, int 
     const int b = blk.beam[first + l];
     BeamVec g, gd;
     for (int c = 0; c < kBeamQ; ++c) g[c] = lanes::At(li.g0[c], l), gd[c] = lanes::At(out.gd[c], l);
-    nonlinear_beam::BookLane(m, b, q[l], g, gd, lanes::At(p.L, l), lanes::At(out.P, l), dt, h0, h1,
-                             ws);
+    nonlinear_beam::BookLane(m, b, g, gd, lanes::At(p.L, l), lanes::At(out.P, l), dt, h0, h1, ws);
     AddNodeLoads(m, b, Get(out.F_j, l), Get(out.M_a, l), Get(out.M_b, l), ws);
   }
 }

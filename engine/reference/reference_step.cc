@@ -268,7 +268,7 @@ void NonlinearBeams(const Model& m, const BodyStates& y, const Histories& base, 
     ws.torque_W[a] += l.M_i;
     BeamVec gv, gdv;
     for (int k = 0; k < kBeamQ; ++k) gv[k] = g[k], gdv[k] = gd[k];
-    nonlinear_beam::BookLane(m, b, p.q, gv, gdv, p.L, gd.dot(qd_v), dt, base, next, ws);
+    nonlinear_beam::BookLane(m, b, gv, gdv, p.L, gd.dot(qd_v), dt, base, next, ws);
   }
 }
 

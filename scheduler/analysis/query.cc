@@ -150,29 +150,25 @@ class Parser {
     nodes_->push_back(std::move(n));
     return static_cast<int>(nodes_->size()) - 1;
   }
-  int ParseOr() {
-    int a = ParseAnd();
-    while (Peek().kind == Token::kOr) {
+  // operand (op operand)*, left-associative: `or` over `and` over unary.
+  template <class Operand>
+  int ParseChain(Token::Kind op, decltype(RowFilter::Node::kind) kind, Operand operand) {
+    int a = operand();
+    while (Peek().kind == op) {
       Next();
-      const int b = ParseAnd();
+      const int b = operand();
       RowFilter::Node n;
-      n.kind = RowFilter::Node::kOr;
+      n.kind = kind;
       n.a = a, n.b = b;
       a = Add(std::move(n));
     }
     return a;
   }
+  int ParseOr() {
+    return ParseChain(Token::kOr, RowFilter::Node::kOr, [this] { return ParseAnd(); });
+  }
   int ParseAnd() {
-    int a = ParseUnary();
-    while (Peek().kind == Token::kAnd) {
-      Next();
-      const int b = ParseUnary();
-      RowFilter::Node n;
-      n.kind = RowFilter::Node::kAnd;
-      n.a = a, n.b = b;
-      a = Add(std::move(n));
-    }
-    return a;
+    return ParseChain(Token::kAnd, RowFilter::Node::kAnd, [this] { return ParseUnary(); });
   }
   int ParseUnary() {
     const Token& t = Peek();

@@ -330,12 +330,14 @@ TEST_CASE("a standard curve whose parameters are each in range but whose derived
 }  // namespace
 }  // namespace openkrash
 
-// The hysteresis reads load and slope with one search (LoadAndSlope); it
-// must give what Load and Slope give, bit for bit, everywhere: between
-// breakpoints, exactly on them (where the slope depends on the side of
-// motion), on a vertical step (two points at one deflection), at 0 and
-// beyond both ends, with the ends extrapolated or held.
-TEST_CASE("LoadAndSlope gives Load and Slope bit for bit", "[curve]") {
+// Load and Slope (both LoadAndSlope) against a plain reading of the
+// polygon written here: a linear scan for the segment, the slope of a
+// segment from its end points, the ends extrapolated or held. Between,
+// exactly on and beyond the breakpoints, on a vertical step (two points at
+// one deflection, where the slope depends on the side of motion), at 0,
+// both directions. Tolerance 1e-12 of the load scale: the same formulas,
+// at most an operation in another order.
+TEST_CASE("Load and Slope read the polygon: segments, breakpoints, steps and ends", "[curve]") {
   using openkrash::Curve;
   using openkrash::CurvePoint;
   const CurvePoint step[] = {{0.0, 0.0}, {0.01, 1000.0}, {0.02, 1200.0}, {0.02, 800.0},
@@ -347,23 +349,43 @@ TEST_CASE("LoadAndSlope gives Load and Slope bit for bit", "[curve]") {
                                Curve::FromPoints(both), Curve::FromPoints(one), Curve::Linear(3e5)};
   int checked = 0;
   for (const Curve& c : curves) {
+    const int n = c.size();
+    REQUIRE(n >= 2);
+    auto seg_slope = [&](int j) {
+      const CurvePoint a = c.point(j), b = c.point(j + 1);
+      return b.d > a.d ? (b.f - a.f) / (b.d - a.d) : 0.0;
+    };
+    const double s_low = c.hold_low() ? 0.0 : seg_slope(0);
+    const double s_high = c.hold_high() ? 0.0 : seg_slope(n - 2);
+    // Last breakpoint with d_i <= x (strict: d_i < x), or -1.
+    auto last = [&](double x, bool strict) {
+      int i = -1;
+      for (int k = 0; k < n; ++k)
+        if (strict ? c.point(k).d < x : c.point(k).d <= x) i = k;
+      return i;
+    };
+    auto slope_at = [&](int j) { return j < 0 ? s_low : j >= n - 1 ? s_high : seg_slope(j); };
     std::vector<double> xs = {0.0, -0.0, 1e-9, -1e-9, 1.0, -1.0, 0.035, -0.035};
-    for (const CurvePoint& pt : step) xs.push_back(pt.d), xs.push_back(-pt.d);
-    for (const CurvePoint& pt : both) xs.push_back(pt.d), xs.push_back(-pt.d);
+    for (int k = 0; k < n; ++k) xs.push_back(c.point(k).d), xs.push_back(-c.point(k).d);
     for (int k = 0; k <= 200; ++k) xs.push_back(-0.1 + 0.001 * k);
     for (double x : xs) {
-      for (int dir : {+1, -1}) {
-        double slope = -7;
-        const double f = c.LoadAndSlope(x, dir, &slope);
-        const double f_ref = c.Load(x), s_ref = c.Slope(x, dir);
-        INFO("x " << x << " dir " << dir);
-        CHECK(std::memcmp(&f, &f_ref, sizeof f) == 0);
-        CHECK(std::memcmp(&slope, &s_ref, sizeof slope) == 0);
-        ++checked;
-      }
+      const int i = last(x, false);
+      double f_ref;
+      if (i < 0) f_ref = c.point(0).f + s_low * (x - c.point(0).d);
+      else if (i == n - 1) f_ref = c.point(n - 1).f + s_high * (x - c.point(n - 1).d);
+      else f_ref = c.point(i).f + seg_slope(i) * (x - c.point(i).d);
+      INFO("x " << x);
+      CHECK(c.Load(x) == Approx(f_ref).margin(1e-12 * 1e3));
+      CHECK(c.Slope(x, +1) == Approx(slope_at(i)).margin(1e-12 * 1e5));
+      CHECK(c.Slope(x, -1) == Approx(slope_at(last(x, true))).margin(1e-12 * 1e5));
+      double s1 = 0, s2 = 0;
+      const double f1 = c.LoadAndSlope(x, -1, &s1), f2 = c.LoadAndSlope(x, +1, &s2);
+      CHECK(f1 == c.Load(x));
+      CHECK(f2 == c.Load(x));
+      ++checked;
     }
   }
-  CHECK(checked == 5 * 2 * (8 + 10 + 8 + 201));
+  CHECK(checked > 5 * 200);
 }
 
 // The search hint never changes a result: a random walk over a curve with
